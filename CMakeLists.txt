@@ -18,7 +18,7 @@ option(HALE_WITH_MPI "Build the MPI campaign runner" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
-find_package(SUNDIALS REQUIRED COMPONENTS cvode nvecserial sunlinsoldense sunmatrixdense)
+find_package(SUNDIALS REQUIRED COMPONENTS cvode arkode nvecserial sunlinsoldense sunmatrixdense)
 find_package(Boost REQUIRED COMPONENTS program_options)  # random, math: header-only
 find_package(OpenMP REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)

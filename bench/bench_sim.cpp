@@ -46,9 +46,13 @@ void run_scenario(benchmark::State& state, const char* file, hale::Overrides ove
   state.counters["reinits"] = static_cast<double>(r.solver.reinitialisations);
 }
 
-// range(0): 0 Adams, 1 BDF; range(1): 1 restart CVODE at every FCS sample, 0 only at events.
+// range(0): 0 Adams, 1 BDF, 2 explicit Runge-Kutta, 3 the scenario file's own solver settings;
+// range(1): 1 restart the integrator at every FCS sample, 0 only at events. Tolerances are the
+// scenario file's.
 hale::Overrides solver_overrides(const benchmark::State& state) {
-  return {{"scenario.solver.method", state.range(0) != 0 ? "bdf" : "adams"},
+  if (state.range(0) == 3) return {};
+  const char* method[] = {"adams", "bdf", "runge_kutta"};
+  return {{"scenario.solver.method", method[state.range(0)]},
           {"scenario.solver.reinitialise_each_sample", state.range(1) != 0 ? "true" : "false"}};
 }
 
@@ -61,6 +65,6 @@ void BM_Takeoff15s(benchmark::State& state) {
 }
 }  // namespace
 
-BENCHMARK(BM_TrimHold15s)->ArgsProduct({{0, 1}, {1, 0}})->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Takeoff15s)->ArgsProduct({{0, 1}, {1, 0}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TrimHold15s)->ArgsProduct({{0, 1, 2}, {1, 0}})->Args({3, 1})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Takeoff15s)->ArgsProduct({{0, 1, 2}, {1, 0}})->Args({3, 1})->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

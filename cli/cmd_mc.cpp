@@ -2,6 +2,7 @@
 // runs in parallel, records and summarises; this verb binds it to the simulator: the nominal value
 // of a data path, and one run = load the scenario with the case's overrides, simulate, report.
 #include <iostream>
+#include <memory>
 #include <numbers>
 
 #include "cli/command.hpp"
@@ -10,6 +11,7 @@
 #include "common/yaml_access.hpp"
 #include "montecarlo/command.hpp"
 #include "sim/scenario.hpp"
+#include "sim/scenario_cache.hpp"
 #include "sim/simulation.hpp"
 
 namespace {
@@ -53,8 +55,8 @@ hale::mc::NominalLookup nominal_lookup(const std::string& scenario_file) {
   };
 }
 
-mc::RunResult run_one(const std::string& scenario_file, const mc::RunCase& c) {
-  hale::sim::Scenario sc = hale::sim::load_scenario(scenario_file, c.overrides);
+mc::RunResult run_one(hale::sim::ScenarioCache& scenarios, const mc::RunCase& c) {
+  hale::sim::Scenario sc = scenarios.load(c.overrides);
   sc.seed = c.sensor_noise_seed;  // per-run streams derived by the engine from (master, index)
   sc.run_index = 0;
   const hale::sim::SimulationResult r = hale::sim::simulate(sc);
@@ -95,7 +97,10 @@ int run_mc(const std::vector<std::string>& args) {
   const mc::BindFunction bind = [](const std::string& scenario_file) {
     mc::CampaignBinding b;
     b.nominal = nominal_lookup(scenario_file);
-    b.run = [scenario_file](const mc::RunCase& c) { return run_one(scenario_file, c); };
+    // One aircraft and one set of laws for every run that changes only scenario values and
+    // uncertainty factors (the default campaign): the modes are computed once.
+    auto scenarios = std::make_shared<hale::sim::ScenarioCache>(scenario_file);
+    b.run = [scenarios](const mc::RunCase& c) { return run_one(*scenarios, c); };
     return b;
   };
   return mc::run_campaign_command(options, bind, std::cout);

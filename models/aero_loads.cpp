@@ -9,6 +9,10 @@ void AeroWorkspace::resize(std::size_t n_strips) {
   strip_moment_b.assign(n_strips, Eigen::Vector3d::Zero());
   strip_position_b.assign(n_strips, Eigen::Vector3d::Zero());
   strip_alpha_rad.assign(n_strips, 0.0);
+  const auto n6 = 6 * static_cast<Eigen::Index>(n_strips);
+  strip_motion.setZero(n6);
+  strip_rate.setZero(n6);
+  strip_load.setZero(n6);
 }
 
 double ground_effect_factor(double height_m, double span_m) {
@@ -17,13 +21,17 @@ double ground_effect_factor(double height_m, double span_m) {
 }
 
 namespace {
-// Solves a = phi - kappa * (c_l(a) + dcl) by Newton's method on the piecewise-linear polar.
+// Solves a = phi - kappa * (c_l(a) + dcl) by Newton's method on the polar.
+// The start is the solution for the linear lift curve (exact below stall but for the table's
+// curvature), so attached flow converges in two or three iterations.
 double effective_alpha(const AirfoilPolar& polar, double phi, double kappa, double dcl) {
-  double a = phi;
+  const double slope0 = polar.lift_slope_per_rad();
+  double a = (phi + kappa * (slope0 * polar.zero_lift_alpha_rad() - dcl)) / (1.0 + kappa * slope0);
   for (int it = 0; it < 8; ++it) {
-    const PolarPoint p = polar.at(a);
-    const double f = a - phi + kappa * (p.cl + dcl);
-    const double df = 1.0 + kappa * p.dcl_dalpha;
+    double slope = 0.0;
+    const double cl = polar.lift(a, slope);
+    const double f = a - phi + kappa * (cl + dcl);
+    const double df = 1.0 + kappa * slope;
     // Past stall the slope can make df small or negative: fall back to a damped fixed point.
     const double step = df > 0.2 ? f / df : 0.5 * f;
     a -= step;
@@ -45,6 +53,8 @@ void compute_aero_loads(const Aircraft& aircraft, const AeroState& s,
   // Earth-down component of a body vector: the third row of the body-to-earth rotation.
   const Eigen::Vector3d down_e = s.c_eb.row(2).transpose();
   std::array<double, kMaxSurfaces> surface_cl{};
+  work.strip_motion.noalias() = aircraft.strip_shapes * eta;
+  work.strip_rate.noalias() = aircraft.strip_shapes * eta_dot;
   for (std::size_t k = 0; k < aircraft.surfaces.size(); ++k) {
     const SurfaceInfo& surf = aircraft.surfaces[k];
     const AirfoilPolar& polar = aircraft.polars[static_cast<std::size_t>(surf.polar)];
@@ -64,9 +74,10 @@ void compute_aero_loads(const Aircraft& aircraft, const AeroState& s,
     for (int j = surf.first_strip; j < surf.first_strip + surf.strip_count; ++j) {
       const auto i = static_cast<std::size_t>(j);
       const Strip& st = aircraft.strips[i];
-      const Eigen::Vector3d r = st.r_b + st.shape_translation * eta;
-      const Eigen::Vector3d theta = st.shape_rotation * eta;
-      Eigen::Vector3d v = s.v_b + s.omega_b.cross(r) + st.shape_translation * eta_dot;
+      const auto row = 6 * static_cast<Eigen::Index>(i);
+      const Eigen::Vector3d r = st.r_b + work.strip_motion.segment<3>(row);
+      const Eigen::Vector3d theta = work.strip_motion.segment<3>(row + 3);
+      Eigen::Vector3d v = s.v_b + s.omega_b.cross(r) + work.strip_rate.segment<3>(row);
       if (s.wind_b != nullptr) v -= s.wind_b[i];
       const Eigen::Vector3d xc = st.chord_b + theta.cross(st.chord_b);
       const Eigen::Vector3d yc = st.span_b + theta.cross(st.span_b);
@@ -78,6 +89,7 @@ void compute_aero_loads(const Aircraft& aircraft, const AeroState& s,
       if (v2 < 1e-8) {
         work.strip_force_b[i].setZero();
         work.strip_moment_b[i].setZero();
+        work.strip_load.segment<6>(row).setZero();
         continue;
       }
       const double speed = std::sqrt(v2);
@@ -111,13 +123,14 @@ void compute_aero_loads(const Aircraft& aircraft, const AeroState& s,
       work.strip_alpha_rad[i] = a;
       out.force_b += force;
       out.moment_b += r.cross(force) + moment;
-      out.modal_force.noalias() += st.shape_translation.transpose() * force;
-      out.modal_force.noalias() += st.shape_rotation.transpose() * moment;
+      work.strip_load.segment<3>(row) = force;
+      work.strip_load.segment<3>(row + 3) = moment;
       cl_q_area += cl * q * st.area_m2;
       q_area += q * st.area_m2;
     }
     surface_cl[k] = q_area > 0.0 ? cl_q_area / q_area : 0.0;
   }
+  out.modal_force.noalias() += aircraft.strip_shapes.transpose() * work.strip_load;
 
   out.wing_cl = surface_cl[0];
   // Aircraft-level air data at the CG: used by the uncertainty increments and the fuselage drag.

@@ -51,6 +51,9 @@ struct AeroWorkspace {
   std::vector<Eigen::Vector3d> strip_moment_b;  // section moment about its quarter chord
   std::vector<Eigen::Vector3d> strip_position_b;  // deformed position
   std::vector<double> strip_alpha_rad;            // effective angle of attack
+  // 6 per strip (translation, rotation): elastic displacement, elastic rate, and the strip's
+  // force and section moment for the projection onto the modes.
+  Eigen::VectorXd strip_motion, strip_rate, strip_load;
   void resize(std::size_t n_strips);
 };
 

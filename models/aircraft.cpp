@@ -101,6 +101,34 @@ UncertaintyFactors read_uncertainty(const YamlMap& top) {
   return u;
 }
 
+}  // namespace
+
+void stack_strip_shapes(Aircraft& aircraft) {
+  aircraft.strip_shapes.resize(6 * static_cast<Eigen::Index>(aircraft.strips.size()), aircraft.n_modes);
+  for (std::size_t i = 0; i < aircraft.strips.size(); ++i) {
+    const auto row = 6 * static_cast<Eigen::Index>(i);
+    aircraft.strip_shapes.middleRows<3>(row) = aircraft.strips[i].shape_translation;
+    aircraft.strip_shapes.middleRows<3>(row + 3) = aircraft.strips[i].shape_rotation;
+  }
+}
+
+UncertaintyFactors apply_uncertainty_overrides(const UncertaintyFactors& base, const Overrides& overrides,
+                                               const std::string& file) {
+  YAML::Node root;
+  YAML::Node u = root["uncertainty"];
+  u["cm_alpha_factor"] = base.cm_alpha;
+  u["cm_q_factor"] = base.cm_q;
+  u["cl_alpha_factor"] = base.cl_alpha;
+  u["cd0_factor"] = base.cd0;
+  u["stiffness_factor"] = base.stiffness;
+  u["damping_factor"] = base.damping;
+  u["actuator_bandwidth_factor"] = base.actuator_bandwidth;
+  apply_overrides(root, overrides, file);
+  return read_uncertainty(YamlMap(root, file));
+}
+
+namespace {
+
 ModeShapeAtPoint shape_for(const ModalModel& structure, Attachment attachment, double y_m,
                            const Eigen::Vector3d& point_datum, const std::string& file,
                            const std::string& what) {
@@ -265,6 +293,7 @@ std::shared_ptr<const Aircraft> load_aircraft(const std::string& path, const Ove
 
   ac->mass = read_mass(top, ac->structure);
   build_surfaces(top, *ac);
+  stack_strip_shapes(*ac);
   read_aerodynamics(top, *ac);
   read_loads(top, *ac);
   install_propellers(prop_file, *ac);

@@ -117,6 +117,10 @@ struct Aircraft {
   std::vector<AirfoilPolar> polars;
   std::vector<SurfaceInfo> surfaces;
   std::vector<Strip> strips;
+  // Every strip's mode shapes stacked, 6 rows per strip (translation, then rotation) by n_modes:
+  // the right-hand side moves all strips with one matrix-vector product instead of four small
+  // ones per strip (filled from Strip::shape_* by stack_strip_shapes).
+  Eigen::MatrixXd strip_shapes;
   ModalModel structure;
   int n_modes = 0;
   PropulsionParams propulsion;
@@ -136,6 +140,14 @@ struct Aircraft {
 // Loads aircraft.yaml and the files it names; `overrides` are paths inside aircraft.yaml
 // ("mass.mass_kg") or inside a referenced file prefixed by its key ("structure.modes",
 // "propulsion.motor.time_constant_s"). Throws InputError on any bad input.
+// Fills Aircraft::strip_shapes from the strips' own shapes; call it after editing `strips`.
+void stack_strip_shapes(Aircraft& aircraft);
+
+// The factors `base` with overrides of "uncertainty.<key>_factor" applied and validated as the
+// loader validates them (errors name `file`).
+UncertaintyFactors apply_uncertainty_overrides(const UncertaintyFactors& base, const Overrides& overrides,
+                                               const std::string& file);
+
 std::shared_ptr<const Aircraft> load_aircraft(const std::string& path,
                                               const Overrides& overrides = {});
 

@@ -17,6 +17,14 @@ constexpr double kGridStepDeg = 0.1;
 double table_at(const std::vector<double>& x, const std::vector<double>& y, double xi) {
   return interpolate(y, locate_clamped(x, xi));
 }
+
+// Cubic Hermite blend on a unit cell: values y0, y1 and slopes (times the cell width) m0, m1.
+inline double cell(double y0, double y1, double m0, double m1, double t) noexcept {
+  const double t2 = t * t;
+  const double t3 = t2 * t;
+  return (2.0 * t3 - 3.0 * t2 + 1.0) * y0 + (t3 - 2.0 * t2 + t) * m0 + (3.0 * t2 - 2.0 * t3) * y1 +
+         (t3 - t2) * m1;
+}
 }  // namespace
 
 AirfoilPolar::AirfoilPolar(std::string name, const std::vector<double>& alpha_rad,
@@ -24,14 +32,19 @@ AirfoilPolar::AirfoilPolar(std::string name, const std::vector<double>& alpha_ra
                            const std::vector<double>& cm)
     : name_(std::move(name)), step_rad_(kGridStepDeg * kPi / 180.0), inv_step_(1.0 / step_rad_) {
   const auto n = static_cast<std::size_t>(std::lround(360.0 / kGridStepDeg)) + 1;
-  cl_.resize(n);
-  cd_.resize(n);
-  cm_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double a = -kPi + static_cast<double>(i) * step_rad_;
-    cl_[i] = table_at(alpha_rad, cl, a);
-    cd_[i] = table_at(alpha_rad, cd, a);
-    cm_[i] = table_at(alpha_rad, cm, a);
+  const std::vector<double>* source[3] = {&cl, &cd, &cm};
+  std::vector<double>* values[3] = {&cl_, &cd_, &cm_};
+  std::vector<double>* slopes[3] = {&dcl_, &dcd_, &dcm_};
+  for (int c = 0; c < 3; ++c) {
+    const std::vector<double> d = pchip_slopes(alpha_rad, *source[c]);
+    values[c]->resize(n);
+    slopes[c]->resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double a = -kPi + static_cast<double>(i) * step_rad_;
+      const Segment seg = locate_clamped(alpha_rad, a);
+      (*values[c])[i] = hermite(alpha_rad, *source[c], d, seg);
+      (*slopes[c])[i] = hermite_slope(alpha_rad, *source[c], d, seg) * step_rad_;
+    }
   }
   // Attached-flow characteristics from the source table: the first c_l maximum above zero lift.
   const double deg = kPi / 180.0;
@@ -57,10 +70,28 @@ PolarPoint AirfoilPolar::at(double alpha_rad) const {
   const double x = (a + kPi) * inv_step_;
   auto i = static_cast<std::size_t>(x);
   if (i >= cl_.size() - 1) i = cl_.size() - 2;
-  const double s = x - static_cast<double>(i);
-  const double dcl = cl_[i + 1] - cl_[i];
-  return {cl_[i] + s * dcl, cd_[i] + s * (cd_[i + 1] - cd_[i]), cm_[i] + s * (cm_[i + 1] - cm_[i]),
-          dcl / step_rad_};
+  const double t = x - static_cast<double>(i);
+  const double t2 = t * t;
+  // d/dt of the cell cubic, for the lift slope.
+  const double slope = (6.0 * t2 - 6.0 * t) * (cl_[i] - cl_[i + 1]) +
+                       (3.0 * t2 - 4.0 * t + 1.0) * dcl_[i] + (3.0 * t2 - 2.0 * t) * dcl_[i + 1];
+  return {cell(cl_[i], cl_[i + 1], dcl_[i], dcl_[i + 1], t),
+          cell(cd_[i], cd_[i + 1], dcd_[i], dcd_[i + 1], t),
+          cell(cm_[i], cm_[i + 1], dcm_[i], dcm_[i + 1], t), slope * inv_step_};
+}
+
+double AirfoilPolar::lift(double alpha_rad, double& slope_per_rad) const {
+  double a = alpha_rad;
+  if (a < -kPi || a >= kPi) a -= 2.0 * kPi * std::floor((a + kPi) / (2.0 * kPi));
+  const double x = (a + kPi) * inv_step_;
+  auto i = static_cast<std::size_t>(x);
+  if (i >= cl_.size() - 1) i = cl_.size() - 2;
+  const double t = x - static_cast<double>(i);
+  const double t2 = t * t;
+  slope_per_rad = ((6.0 * t2 - 6.0 * t) * (cl_[i] - cl_[i + 1]) + (3.0 * t2 - 4.0 * t + 1.0) * dcl_[i] +
+                   (3.0 * t2 - 2.0 * t) * dcl_[i + 1]) *
+                  inv_step_;
+  return cell(cl_[i], cl_[i + 1], dcl_[i], dcl_[i + 1], t);
 }
 
 AirfoilPolar load_airfoil_polar(const std::string& path) {

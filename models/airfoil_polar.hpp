@@ -1,8 +1,10 @@
 #pragma once
 // Section polar c_l, c_d, c_m(alpha) over the full circle, read from a CSV table
 // (alpha_deg, cl, cd, cm) that includes the post-stall range. For the right-hand side it is
-// resampled once, at load, onto a uniform 0.1 deg grid so that a lookup is one index computation
-// and one linear blend (no search in the hot loop).
+// resampled once, at load, onto a uniform 0.1 deg grid of values and slopes of the table's monotone
+// cubic (PCHIP) interpolant, so that a lookup is one index computation and one cubic Hermite blend
+// (no search in the hot loop). The coefficients are C1 in alpha: a kink at every table node would
+// make the integrator restart its order each time a strip's angle crosses one.
 #include <string>
 #include <vector>
 
@@ -12,7 +14,7 @@ struct PolarPoint {
   double cl;
   double cd;
   double cm;
-  double dcl_dalpha;  // slope of c_l on the grid cell [1/rad], for the induced-angle Newton step
+  double dcl_dalpha;  // slope of c_l [1/rad], for the induced-angle Newton step
 };
 
 class AirfoilPolar {
@@ -24,6 +26,8 @@ public:
 
   // Any alpha; wrapped into [-pi, pi).
   [[nodiscard]] PolarPoint at(double alpha_rad) const;
+  // c_l alone and its slope [1/rad]: the inner loop of the induced-angle iteration.
+  [[nodiscard]] double lift(double alpha_rad, double& slope_per_rad) const;
 
   // Largest c_l in attached flow and its angle (the stall angle), from the source table.
   [[nodiscard]] double cl_max() const { return cl_max_; }
@@ -37,7 +41,9 @@ private:
   std::string name_;
   double step_rad_;
   double inv_step_;
+  // Values and slopes per radian at the grid nodes; the slopes are pre-multiplied by the step.
   std::vector<double> cl_, cd_, cm_;
+  std::vector<double> dcl_, dcd_, dcm_;
   double cl_max_ = 0.0;
   double stall_alpha_rad_ = 0.0;
   double lift_slope_ = 0.0;

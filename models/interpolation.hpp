@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "common/error.hpp"
 
@@ -39,6 +40,62 @@ inline Segment locate_clamped(std::span<const double> xs, double x) noexcept {
 inline double interpolate(std::span<const double> ys, Segment s) noexcept {
   assert(s.index + 1 < ys.size());
   return ys[s.index] + s.weight * (ys[s.index + 1] - ys[s.index]);
+}
+
+// Node slopes of the monotone piecewise-cubic Hermite interpolant (Fritsch and Carlson 1980, with
+// the three-point end formula of Fritsch and Butland as in MATLAB's pchip). Linear interpolation
+// has a kink at every node, which a multistep integrator sees as a discontinuity of the right-hand
+// side each time a strip's angle of attack crosses one; the Hermite form is C1 and keeps the
+// table's monotonicity (no overshoot at stall). xs strictly increasing, at least two points.
+inline std::vector<double> pchip_slopes(std::span<const double> xs, std::span<const double> ys) {
+  const std::size_t n = xs.size();
+  std::vector<double> d(n, 0.0);
+  if (n < 2) return d;
+  std::vector<double> h(n - 1), delta(n - 1);
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    h[i] = xs[i + 1] - xs[i];
+    delta[i] = (ys[i + 1] - ys[i]) / h[i];
+  }
+  if (n == 2) return {delta[0], delta[0]};
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    if (delta[i - 1] * delta[i] <= 0.0) continue;  // local extremum: flat
+    const double w1 = 2.0 * h[i] + h[i - 1];
+    const double w2 = h[i] + 2.0 * h[i - 1];
+    d[i] = (w1 + w2) / (w1 / delta[i - 1] + w2 / delta[i]);
+  }
+  const auto end_slope = [](double h0, double h1, double d0, double d1) {
+    double s = ((2.0 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
+    if (s * d0 <= 0.0) s = 0.0;
+    else if (d0 * d1 <= 0.0 && std::abs(s) > std::abs(3.0 * d0)) s = 3.0 * d0;
+    return s;
+  };
+  d[0] = end_slope(h[0], h[1], delta[0], delta[1]);
+  d[n - 1] = end_slope(h[n - 2], h[n - 3], delta[n - 2], delta[n - 3]);
+  return d;
+}
+
+// Cubic Hermite value on segment s of (xs, ys) with node slopes ds; the weight is clamped to
+// [0, 1] by the caller when end values are to be held.
+inline double hermite(std::span<const double> xs, std::span<const double> ys,
+                      std::span<const double> ds, Segment s) noexcept {
+  const std::size_t i = s.index;
+  const double h = xs[i + 1] - xs[i];
+  const double t = s.weight;
+  const double t2 = t * t;
+  const double t3 = t2 * t;
+  return (2.0 * t3 - 3.0 * t2 + 1.0) * ys[i] + (t3 - 2.0 * t2 + t) * h * ds[i] +
+         (-2.0 * t3 + 3.0 * t2) * ys[i + 1] + (t3 - t2) * h * ds[i + 1];
+}
+
+// Derivative dy/dx of the same cubic.
+inline double hermite_slope(std::span<const double> xs, std::span<const double> ys,
+                            std::span<const double> ds, Segment s) noexcept {
+  const std::size_t i = s.index;
+  const double h = xs[i + 1] - xs[i];
+  const double t = s.weight;
+  const double t2 = t * t;
+  return ((6.0 * t2 - 6.0 * t) * (ys[i] - ys[i + 1]) / h + (3.0 * t2 - 4.0 * t + 1.0) * ds[i] +
+          (3.0 * t2 - 2.0 * t) * ds[i + 1]);
 }
 
 // Throws InputError naming `file` and `column` unless xs has at least `min_points` finite,

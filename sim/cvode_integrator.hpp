@@ -1,7 +1,14 @@
 #pragma once
-// A small RAII wrapper around CVODE (SUNDIALS 6): one SUNContext per integrator, every return
-// flag checked, exceptions never cross the C callback (caught, remembered, rethrown after the
-// solver returns), statistics available for benchmarks.
+// A small RAII wrapper around the SUNDIALS 6 integrators: CVODE's BDF (stiff) and Adams
+// (non-stiff multistep) and ARKODE's explicit Runge-Kutta (ERKStep, Cash-Karp 5(4): six stages, no
+// FSAL to lose at restarts). One SUNContext per integrator, every return flag checked, exceptions
+// never cross the C callback (caught, remembered, rethrown after the solver returns), statistics
+// available for benchmarks.
+//
+// Why the one-step method exists: the flight-control computer changes its commands at every
+// sample, which is a discontinuity of the right-hand side. A multistep method must restart at
+// order 1 with small steps after each one (measured on the closed-loop takeoff: about 14 steps
+// per 20 ms sample), while a Runge-Kutta step needs no history and restarts at full order.
 #include <Eigen/Core>
 
 #include <exception>
@@ -11,12 +18,17 @@
 
 namespace hale::sim {
 
-enum class IntegrationMethod { kBdf, kAdams };
+enum class IntegrationMethod { kBdf, kAdams, kRungeKutta };
 
 struct IntegratorOptions {
   IntegrationMethod method = IntegrationMethod::kAdams;
   double relative_tolerance = 1e-6;
   double absolute_tolerance = 1e-8;
+  // Per-state absolute tolerances are absolute_tolerance * absolute_tolerance_scales(i) when this
+  // is non-empty (one entry per state): states of very different size (metres of position,
+  // centimetres of modal amplitude, milliradians of attitude) each get an error bound that means
+  // the same thing. Empty: the scalar for every state.
+  Eigen::VectorXd absolute_tolerance_scales;
   long max_steps_per_call = 20000;
   double max_step_s = 0.0;  // 0: no limit
   int max_order = 0;        // 0: CVODE default (12 Adams, 5 BDF)
@@ -36,11 +48,11 @@ struct IntegratorStats {
 
 // Right-hand side: xdot = f(t, x). Return 0 on success, > 0 for a recoverable failure (CVODE
 // retries with a smaller step), < 0 to stop.
-using RightHandSide =
-    std::function<int(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> xdot)>;
+using RightHandSide = std::function<int(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+                                        Eigen::Ref<Eigen::VectorXd> xdot)>;
 
 class CvodeIntegrator {
-public:
+ public:
   CvodeIntegrator(int n_states, RightHandSide rhs, const IntegratorOptions& options);
   ~CvodeIntegrator();
   CvodeIntegrator(const CvodeIntegrator&) = delete;
@@ -56,7 +68,7 @@ public:
   [[nodiscard]] IntegratorStats stats() const;
   [[nodiscard]] int size() const { return n_; }
 
-private:
+ private:
   static int callback(double t, void* y, void* ydot, void* user);  // N_Vector as void*
   struct Handles;
   int n_;

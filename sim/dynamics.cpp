@@ -1,5 +1,7 @@
 #include "sim/dynamics.hpp"
 
+#include "common/error.hpp"
+
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 
@@ -18,6 +20,9 @@ Dynamics::Dynamics(std::shared_ptr<const models::Aircraft> aircraft)
   mass_inv_ = s.mass_ff().inverse();
   mass_inv_stiffness_ = mass_inv_ * s.stiffness_ff();
   mass_inv_damping_ = mass_inv_ * s.damping_ff();
+  HALE_DEMAND(aircraft_->strip_shapes.rows() == 6 * static_cast<Eigen::Index>(aircraft_->strips.size()) &&
+                  aircraft_->strip_shapes.cols() == aircraft_->n_modes,
+              "Aircraft::strip_shapes does not match the strips: call models::stack_strip_shapes after editing them");
   for (const auto& st : aircraft_->strips)
     if (st.r_b.x() > forward_most_b_.x()) forward_most_b_ = st.r_b;
 }

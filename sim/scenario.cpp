@@ -29,13 +29,16 @@ void read_solver(const YamlMap& top, Scenario& s) {
   if (!top.has("solver")) return;
   const YamlMap m = top.map("solver");
   m.allow_only({"method", "relative_tolerance", "absolute_tolerance", "reinitialise_each_sample",
-                "max_step_s"});
-  s.solver.method = m.choice("method", {"adams", "bdf"}, "adams") == "bdf" ? IntegrationMethod::kBdf
-                                                                          : IntegrationMethod::kAdams;
+                "max_step_s", "tolerance_scaling"});
+  const std::string method = m.choice("method", {"adams", "bdf", "runge_kutta"}, "adams");
+  s.solver.method = method == "bdf"           ? IntegrationMethod::kBdf
+                    : method == "runge_kutta" ? IntegrationMethod::kRungeKutta
+                                              : IntegrationMethod::kAdams;
   s.solver.relative_tolerance = m.number_in("relative_tolerance", 1e-12, 1e-2, s.solver.relative_tolerance);
   s.solver.absolute_tolerance = m.number_in("absolute_tolerance", 1e-14, 1e-2, s.solver.absolute_tolerance);
   s.solver.max_step_s = m.number_in("max_step_s", 0.0, 10.0, 0.0);
   s.reinitialise_each_sample = m.flag("reinitialise_each_sample", true);
+  s.scale_tolerances_by_state = m.choice("tolerance_scaling", {"state", "none"}, "state") == "state";
 }
 
 Scenario read_settings(const std::string& path, YAML::Node root) {

@@ -64,6 +64,9 @@ struct Scenario {
   int output_decimation = 1;      // one output row every N samples
   IntegratorOptions solver;
   bool reinitialise_each_sample = true;
+  // solver.tolerance_scaling: "state" gives every state its own absolute tolerance,
+  // absolute_tolerance times StateLayout::tolerance_scales(); "none" one scalar for all.
+  bool scale_tolerances_by_state = true;
   // Stated physical envelope: leaving it ends the run with status "diverged".
   double max_alpha_rad = 0.6;
   double max_airspeed_mps = 60.0;

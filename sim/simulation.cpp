@@ -229,12 +229,14 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& options) 
     fcc->initialize(to_measurements(initial), pilot_at(0.0, sc.on_trailer), trim_cmd);
   }
 
+  IntegratorOptions solver = sc.solver;
+  if (sc.scale_tolerances_by_state) solver.absolute_tolerance_scales = layout.tolerance_scales();
   CvodeIntegrator integ(layout.size(),
                         [&](double t, const Eigen::Ref<const Eigen::VectorXd>& xs, Eigen::Ref<Eigen::VectorXd> xd) {
                           dyn.derivative(t, xs, u, ctx, xd);
                           return xd.allFinite() ? 0 : 1;
                         },
-                        sc.solver);
+                        solver);
   Recorder recorder(dyn, fcc.has_value());
   res.channels = recorder.names();
   res.min_altitude_after_release_m = -x(StateLayout::kPosition + 2);

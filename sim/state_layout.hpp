@@ -4,6 +4,8 @@
 // takeoff stays far from the +-90 deg pitch singularity), body velocity, body rates. Structure
 // (Eq. 14): modal coordinates and their rates. Then actuators (position, rate), motor speed and
 // the second-order sensor filters (output, output rate) per channel.
+#include <Eigen/Core>
+
 #include <string>
 #include <vector>
 
@@ -35,6 +37,13 @@ public:
   [[nodiscard]] int size() const {
     return motor() + 1 + 2 * static_cast<int>(models::kSensorChannelCount);
   }
+
+  // A typical size of each state (its unit per entry), the scale of its absolute integration
+  // tolerance: 1 m of position, 0.01 rad of attitude, 1 m/s, 0.1 rad/s, 0.1 of a modal amplitude
+  // (the shipped mass-normalised modes move the wing tip by about 0.35 m per unit), 1 per second
+  // of modal rate, 0.01 rad and 0.1 rad/s for surfaces, 1 rev/s of motor speed, and for each
+  // sensor filter the scale of the quantity it measures.
+  [[nodiscard]] Eigen::VectorXd tolerance_scales() const;
 
   // "name_unit" for every state, in order.
   [[nodiscard]] std::vector<std::string> names() const;

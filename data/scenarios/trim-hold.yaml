@@ -13,7 +13,10 @@ sensors:
 output:
   decimation: 5       # 0.1 s
 solver:
-  method: adams                  # non-stiff multistep with functional iteration (docs/physics.md)
-  relative_tolerance: 1.0e-6
-  absolute_tolerance: 1.0e-8
-  reinitialise_each_sample: true # restart at every FCS sample, where the held commands jump
+  # Explicit Runge-Kutta (Cash-Karp 5(4)) restarted at every FCS sample: the commands jump
+  # there, and a one-step method restarts at full order (docs/physics.md, "Integration"). Against
+  # a 1e-10 reference the takeoff's altitude differs by 3 um and its pitch by 1.5e-5 deg.
+  method: runge_kutta
+  relative_tolerance: 1.0e-4
+  absolute_tolerance: 1.0e-4     # times each state's scale (tolerance_scaling: state)
+  reinitialise_each_sample: true

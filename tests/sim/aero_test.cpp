@@ -28,6 +28,7 @@ std::shared_ptr<models::Aircraft> wing_alone() {
     s.normal_b = s.chord_b.cross(s.span_b);
     s.control = models::Control::kNone;
   }
+  models::stack_strip_shapes(*ac);
   return ac;
 }
 

@@ -18,6 +18,7 @@ std::shared_ptr<const models::Aircraft> free_body() {
   auto ac = std::make_shared<models::Aircraft>(*testing::shipped_aircraft());
   ac->surfaces.clear();
   ac->strips.clear();
+  models::stack_strip_shapes(*ac);
   ac->propellers.clear();
   ac->aero.fuselage_drag_area_m2 = 0.0;
   // A tri-axial body so that the rotation is genuinely three-dimensional.
