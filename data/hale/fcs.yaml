@@ -2,8 +2,11 @@
 # Continuous-time blocks executed as discrete-time software at sample_rate_hz (Tustin transform,
 # prewarped filters). Gains are SI: rad of surface per rad, per rad/s, per m/s. Every value can be
 # overridden with --set fcs.<path>=<value>, e.g. --set fcs.pitch.k_theta=1.0.
-# The gains are a starting design on a representative linear plant (short period 2.5 rad/s,
-# phugoid 0.5 rad/s, 40 rad/s actuator); they are to be retuned on the linearised aircraft.
+# The gains started as a design on a representative linear plant (short period 2.5 rad/s,
+# phugoid 0.5 rad/s, 40 rad/s actuator); the pitch attitude, pitch-rate and speed gains are retuned
+# on the linearised aircraft so that, broken at the elevator input, the loop has a symmetric disk
+# margin b >= 0.5 at trim and along the nominal takeoff (b = 0.595-0.661 measured with
+# `hale margins`; docs/fcs.md, docs/linearize.md). The other gains are the starting design.
 
 sample_rate_hz: 50
 anti_windup: true  # conditional integration against saturated commands (false only for studies)
@@ -28,15 +31,15 @@ sensor_filters:
 
 # Inner loop, rate command / attitude hold: elevator = -(k_theta e + I + k_q (q_ref - q)).
 pitch:
-  k_theta: 0.9           # rad elevator per rad attitude error
+  k_theta: 1.15          # rad elevator per rad attitude error
   k_theta_i_per_s: 0.3   # rad elevator per rad s
-  k_q_s: 0.35            # rad elevator per rad/s pitch rate
+  k_q_s: 0.45            # rad elevator per rad/s pitch rate
   integrator_limit_deg: 20
   theta_cmd: {min_deg: -10, max_deg: 20, rate_max_degps: 5}
 
 # Autopilot speed loop on pitch: theta_cmd = theta_ff + k_v (V - V_ref) + I_v (+ climb feed).
 speed:
-  k_v_rad_per_mps: 0.06
+  k_v_rad_per_mps: 0.04  # 0.06 in the starting design, which cost disk margin (docs/fcs.md)
   k_v_i_rad_per_m: 0.01
   integrator_limit_deg: 15
   veas_ref_rate_max_mps2: 0.5
