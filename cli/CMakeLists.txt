@@ -1,6 +1,7 @@
 # Every cmd_<verb>.cpp registers its verb; the executable links the libraries that exist.
 file(GLOB HALE_VERB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
-add_executable(hale main.cpp options.cpp ${HALE_VERB_SOURCES})
+file(GLOB HALE_STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/study/*.cpp)
+add_executable(hale main.cpp options.cpp takeoff_binding.cpp ${HALE_VERB_SOURCES} ${HALE_STUDY_SOURCES})
 target_link_libraries(hale PRIVATE hale_options hale_common Boost::program_options nlohmann_json::nlohmann_json SUNDIALS::cvode_shared)
 target_compile_definitions(hale PRIVATE HALE_VERSION="${PROJECT_VERSION}")
 foreach(lib hale_models hale_fcs hale_sim hale_iqc hale_linearize hale_montecarlo)
@@ -9,3 +10,5 @@ foreach(lib hale_models hale_fcs hale_sim hale_iqc hale_linearize hale_montecarl
   endif()
 endforeach()
 set_target_properties(hale PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# hale study calls the plotting script of the source tree.
+target_compile_definitions(hale PRIVATE HALE_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")

@@ -1,0 +1,133 @@
+// The study's orchestration: steps in order, each skipped on --resume when its step.json exists
+// with the same fingerprint, then claims, figures and the report.
+#include "cli/study/study.hpp"
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+
+#include "cli/study/study_steps.hpp"
+#include "common/csv.hpp"
+#include "common/error.hpp"
+
+namespace hale::study {
+namespace {
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+// FNV-1a of the study text and the options that change results.
+std::string fingerprint(const StudyConfig& c) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char ch : c.text) {
+    h ^= ch;
+    h *= 1099511628211ULL;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+struct Step {
+  const char* name;
+  const char* title;
+  std::function<json(const StudyConfig&, const StepContext&)> run;
+  const char* required_ok;  // key that must be true in the result for later steps to make sense
+};
+
+}  // namespace
+
+int run_study(const StudyConfig& c, const StudyOptions& o, std::ostream& log) {
+  const std::string fp = fingerprint(c);
+  fs::create_directories(o.out_dir);
+  const std::string marker = o.out_dir + "/study.json";
+  if (fs::exists(marker) && !o.resume) {
+    // A finished or interrupted study is never overwritten silently.
+    throw InputError(o.out_dir, "--out", o.out_dir, "an empty folder, or --resume to continue the study in it");
+  }
+  if (o.resume && fs::exists(marker)) {
+    std::ifstream in(marker);
+    const json m = json::parse(in);
+    if (m.value("fingerprint", "") != fp)
+      throw InputError(o.out_dir, "--resume", m.value("fingerprint", ""),
+                       "a study made from the same study file and settings (fingerprint " + fp + ")");
+  }
+  write_text_file(marker, json{{"study", c.file}, {"fingerprint", fp}, {"state", "running"}}.dump(2) + "\n");
+
+  const Step steps[] = {
+      {"1-nominal", "nominal takeoff", step_nominal, "ok"},
+      {"2-linearize", "linearisation and the analysis interconnection", step_linearize, "ok"},
+      {"3-bounds", "IQC bound at the design margin and the sweep over b", step_bounds, nullptr},
+      {"4-horizons", "IQC bounds over horizons (envelope)", step_horizons, nullptr},
+      {"5-worst-case", "worst-case wind replayed in the nonlinear simulation", step_worst_case, nullptr},
+      {"6-montecarlo", "Monte-Carlo campaign", step_montecarlo, nullptr},
+  };
+  json done = json::object();
+  StepContext x;
+  x.study_dir = o.out_dir;
+  x.threads = o.threads > 0 ? o.threads : c.threads;
+  x.resume = o.resume;
+  x.quiet = o.quiet;
+  x.done = &done;
+  x.log = &log;
+  int index = 0;
+  std::string stopped;
+  for (const Step& s : steps) {
+    ++index;
+    x.dir = o.out_dir + "/" + s.name;
+    const std::string record = x.dir + "/step.json";
+    if (o.resume && fs::exists(record)) {
+      std::ifstream in(record);
+      json saved = json::parse(in);
+      if (saved.value("fingerprint", "") == fp) {
+        done[s.name] = saved["result"];
+        log << "[" << index << "/6] " << s.title << ": done before, kept\n";
+        continue;
+      }
+    }
+    log << "[" << index << "/6] " << s.title << " ...\n";
+    fs::create_directories(x.dir);
+    const auto t0 = std::chrono::steady_clock::now();
+    json result = s.run(c, x);
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    log << "[" << index << "/6] " << s.title << ": " << secs << " s\n";
+    done[s.name] = result;
+    write_text_file(record, json{{"fingerprint", fp}, {"result", result}}.dump(2) + "\n");
+    if (s.required_ok != nullptr && !result.value(s.required_ok, false)) {
+      stopped = std::string(s.name) + " failed: " + result.value("reason", std::string("(no reason)"));
+      log << "study stopped: " << stopped << "\n";
+      break;
+    }
+  }
+
+  const json claims = check_claims(c, done, o.out_dir);
+  bool all = stopped.empty();
+  for (const json& cl : claims) all = all && cl["holds"].get<bool>();
+  write_text_file(o.out_dir + "/claims.json", claims.dump(2) + "\n");
+
+  std::string figures_note;
+  if (o.figures && stopped.empty()) {
+    // Debian's interpreter, where python3-matplotlib installs, before any other on the PATH.
+    const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const std::string cmd = python + " \"" HALE_SCRIPTS_DIR "/plot-study.py\" \"" + o.out_dir + "\"";
+    log << "figures: " << cmd << "\n";
+    if (std::system(cmd.c_str()) != 0) {
+      figures_note = "the figures could not be made (python3 with matplotlib is needed: scripts/install-deps.sh)";
+      all = false;
+    }
+  }
+  write_report(c, done, claims, o.out_dir);
+  json m = {{"study", c.file}, {"fingerprint", fp}, {"state", stopped.empty() ? "finished" : "stopped"},
+            {"stopped", stopped}, {"claims_hold", all}, {"figures", figures_note}, {"steps", done}};
+  write_text_file(marker, m.dump(2) + "\n");
+
+  for (const json& cl : claims)
+    log << (cl["holds"].get<bool>() ? "claim holds: " : "CLAIM FAILS: ") << cl["name"].get<std::string>() << " - "
+        << cl["detail"].get<std::string>() << "\n";
+  if (!figures_note.empty()) log << "error: " << figures_note << "\n";
+  log << "report: " << o.out_dir << "/report.md\n";
+  return all ? 0 : 1;
+}
+
+}  // namespace hale::study

@@ -1,0 +1,75 @@
+#include "cli/study/study_config.hpp"
+
+#include <sstream>
+
+#include "common/error.hpp"
+
+namespace hale::study {
+
+StudyConfig load_study_config(const std::string& path, const Overrides& overrides) {
+  YAML::Node root = load_yaml_file(path);
+  apply_overrides(root, overrides, path);
+  const YamlMap top(root, path);
+  top.allow_only({"name", "scenario", "campaign", "linearize", "iqc", "monte_carlo", "claims", "paper"});
+  StudyConfig c;
+  c.file = path;
+  std::ostringstream text;
+  text << root;
+  c.text = text.str();
+  c.name = top.text("name", "study");
+  c.scenario_file = top.file_path("scenario");
+  c.campaign_file = top.file_path("campaign");
+  if (top.has("linearize")) {
+    const YamlMap l = top.map("linearize");
+    l.allow_only({"order", "grid_s"});
+    c.order = l.integer("order", c.order);
+    if (c.order < 0) l.fail("order", std::to_string(c.order), "an order >= 0 (0: no reduction)");
+    c.grid_s = l.number_in("grid_s", 1e-3, 1.0, c.grid_s);
+  }
+  const YamlMap q = top.map("iqc");
+  q.allow_only({"threads", "design_bound", "bound_sweep", "horizons_s", "horizon_bound", "replay_bound"});
+  c.threads = q.integer("threads", 0);
+  if (c.threads < 0) q.fail("threads", std::to_string(c.threads), "0 (all cores) or a count");
+  c.design_bound = q.number_in("design_bound", 1e-6, 0.999);
+  const YamlMap s = q.map("bound_sweep");
+  s.allow_only({"start", "step", "stop", "resolution"});
+  c.sweep.start = s.number_in("start", 0.0, 0.999);
+  c.sweep.step = s.number_in("step", 1e-4, 0.999);
+  c.sweep.stop = s.number_in("stop", c.sweep.start, 0.999);
+  c.sweep.resolution = s.number_in("resolution", 1e-5, c.sweep.step, std::min(0.01, c.sweep.step));
+  c.horizons_s = q.numbers("horizons_s");
+  if (c.horizons_s.empty()) q.fail("horizons_s", "[]", "at least one final time after release [s]");
+  for (std::size_t i = 0; i < c.horizons_s.size(); ++i)
+    if (!(c.horizons_s[i] > 0.0) || (i > 0 && !(c.horizons_s[i] > c.horizons_s[i - 1])))
+      q.fail("horizons_s", std::to_string(c.horizons_s[i]), "increasing times > 0 s after release");
+  c.horizon_bound = q.number_in("horizon_bound", 0.0, 0.999, c.design_bound);
+  c.replay_bound = q.number_in("replay_bound", 0.0, 0.999, 0.001);
+  if (top.has("monte_carlo")) {
+    const YamlMap m = top.map("monte_carlo");
+    m.allow_only({"runs"});
+    if (m.has("runs")) {
+      const int runs = m.integer("runs");
+      if (runs < 1) m.fail("runs", std::to_string(runs), "at least 1 run");
+      c.runs = runs;
+    }
+  }
+  if (top.has("claims")) {
+    const YamlMap cl = top.map("claims");
+    cl.allow_only({"replay_tolerance"});
+    c.replay_tolerance = cl.number_in("replay_tolerance", 0.0, 1.0, c.replay_tolerance);
+  }
+  if (top.has("paper")) {
+    const YamlMap p = top.map("paper");
+    for (const auto& kv : root["paper"]) {
+      const std::string key = kv.first.as<std::string>();
+      try {
+        c.paper[key] = kv.second.as<double>();
+      } catch (const YAML::Exception&) {
+        c.paper[key] = p.text(key);
+      }
+    }
+  }
+  return c;
+}
+
+}  // namespace hale::study

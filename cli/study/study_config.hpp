@@ -1,0 +1,44 @@
+#pragma once
+// The study file (data/studies/takeoff.yaml, docs/study.md): which scenario and campaign, the
+// linearisation, the IQC bounds and sweeps, the Monte-Carlo size, the claims' tolerance and the
+// reference paper's numbers for the report.
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/yaml_access.hpp"
+
+namespace hale::study {
+
+struct BoundSweep {
+  double start = 0.001;
+  double step = 0.1;
+  double stop = 0.99;
+  double resolution = 0.01;
+};
+
+struct StudyConfig {
+  std::string file;
+  std::string text;  // the file as read, with the overrides applied (joins the fingerprint)
+  std::string name;
+  std::string scenario_file;
+  std::string campaign_file;
+  int order = 12;
+  double grid_s = 0.05;
+  int threads = 0;
+  double design_bound = 0.51;
+  BoundSweep sweep;
+  std::vector<double> horizons_s;
+  double horizon_bound = 0.51;
+  double replay_bound = 0.001;
+  std::optional<long> runs;
+  double replay_tolerance = 0.15;
+  nlohmann::json paper;  // name -> number or text, for the report
+};
+
+// Reads and validates the file; `overrides` replace values by path ("monte_carlo.runs=40").
+StudyConfig load_study_config(const std::string& path, const Overrides& overrides = {});
+
+}  // namespace hale::study

@@ -1,0 +1,252 @@
+// The study's claims (checked every time, docs/study.md) and report.md.
+#include <Eigen/Core>
+#include <sundials/sundials_config.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "cli/study/study_steps.hpp"
+#include "common/csv.hpp"
+
+namespace hale::study {
+namespace {
+using nlohmann::json;
+
+// Bounds are bisected to 1e-4 relative (iqc::BisectionOptions::rel_tol): a smaller decrease
+// with b is within the resolution of the computed values, not a failure of monotonicity.
+constexpr double kMonotoneTolerance = 1e-4;
+
+json claim(const std::string& name, const std::string& statement, bool holds, const std::string& detail) {
+  return {{"name", name}, {"statement", statement}, {"holds", holds}, {"detail", detail}};
+}
+
+std::string num(double v, int digits = 4) {
+  if (!std::isfinite(v)) return "-";
+  std::ostringstream s;
+  s << std::setprecision(digits) << v;
+  return s.str();
+}
+
+std::string num(const json& v, int digits = 4) {
+  if (v.is_null()) return "-";
+  if (v.is_number()) return num(v.get<double>(), digits);
+  if (v.is_string()) return v.get<std::string>();
+  return v.dump();
+}
+
+bool step_ok(const json& done, const char* step) { return done.contains(step); }
+
+// The envelope of Fig. 9b: zero at release, the bound of horizon T at release + T, linear in
+// between (as the paper draws it), held after the last horizon.
+double envelope_at(const json& horizons, double t) {
+  const double t0 = horizons["release_s"];
+  double t_prev = t0;
+  double b_prev = 0.0;
+  for (const json& r : horizons["records"]) {
+    if (!r["feasible"].get<bool>()) return std::numeric_limits<double>::infinity();
+    const double tk = r["final_time_s"];
+    const double bk = r["bound_m"];
+    if (t <= tk) return b_prev + (bk - b_prev) * (t - t_prev) / (tk - t_prev);
+    t_prev = tk;
+    b_prev = bk;
+  }
+  return b_prev;
+}
+
+}  // namespace
+
+json check_claims(const StudyConfig& c, const json& done, const std::string& study_dir) {
+  json claims = json::array();
+  const bool have_mc = step_ok(done, "6-montecarlo") && done["6-montecarlo"]["ok"].get<bool>();
+  const json design = step_ok(done, "3-bounds") ? done["3-bounds"]["design"] : json();
+  const bool have_bound = design.is_object() && design["feasible"].get<bool>();
+
+  // 1. Every Monte-Carlo |dh(t_end)| is at most the bound at the design margin.
+  {
+    const std::string s = "every Monte-Carlo |dh(t_end)| is at most the IQC bound at b = " + num(c.design_bound);
+    if (!have_mc || !have_bound) {
+      claims.push_back(claim("mc_within_bound", s, false, "not checked: the campaign or the bound is missing"));
+    } else {
+      const json& sum = done["6-montecarlo"]["summary"];
+      const json& end = sum["deviation"]["end"];
+      const double worst = std::max(std::abs(end["min"].get<double>()), std::abs(end["max"].get<double>()));
+      const double bound = design["bound_m"];
+      const long failed = sum["runs"].get<long>() - sum["ok"].get<long>();
+      const bool holds = worst <= bound && failed == 0;
+      claims.push_back(claim("mc_within_bound", s, holds,
+                             "largest |dh(t_end)| " + num(worst) + " m against " + num(bound) + " m; " +
+                                 std::to_string(failed) + " runs failed"));
+    }
+  }
+  // 2. Every Monte-Carlo dh(t) lies inside the envelope.
+  {
+    const std::string s = "every Monte-Carlo dh(t) lies inside the envelope of the bounds over horizons";
+    if (!have_mc || !step_ok(done, "4-horizons")) {
+      claims.push_back(claim("mc_within_envelope", s, false, "not checked: the campaign or the horizons are missing"));
+    } else {
+      const json& hz = done["4-horizons"];
+      const CsvTable env = read_csv(study_dir + "/6-montecarlo/envelope.csv");
+      const Eigen::VectorXd t = env.col("time_s", "envelope.csv");
+      const Eigen::VectorXd lo = env.col("dev_altitude_m_min", "envelope.csv");
+      const Eigen::VectorXd hi = env.col("dev_altitude_m_max", "envelope.csv");
+      const double release = hz["release_s"];
+      double worst_ratio = 0.0;
+      double worst_t = release;
+      double worst_dev = 0.0;
+      bool holds = true;
+      for (Eigen::Index i = 0; i < t.size(); ++i) {
+        if (t(i) <= release) continue;
+        const double dev = std::max(std::abs(lo(i)), std::abs(hi(i)));
+        const double e = envelope_at(hz, t(i));
+        const double ratio = e > 0.0 ? dev / e : (dev > 0.0 ? INFINITY : 0.0);
+        if (ratio > worst_ratio) {
+          worst_ratio = ratio;
+          worst_t = t(i);
+          worst_dev = dev;
+        }
+        if (dev > e) holds = false;
+      }
+      claims.push_back(claim("mc_within_envelope", s, holds,
+                             "largest |dh(t)| / envelope(t) = " + num(worst_ratio) + " at t = " + num(worst_t) +
+                                 " s (|dh| " + num(worst_dev) + " m, envelope " +
+                                 num(envelope_at(hz, worst_t)) + " m)"));
+    }
+  }
+  // 3. The worst-case replay is within the tolerance of the linear bound at a small b.
+  {
+    const std::string s = "the worst-case wind replayed in the nonlinear simulation gives |dh(T)| within " +
+                          num(100.0 * c.replay_tolerance) + " % of the linear bound at b = " + num(c.replay_bound);
+    if (!step_ok(done, "5-worst-case") || !done["5-worst-case"]["feasible"].get<bool>()) {
+      claims.push_back(claim("replay_close_to_bound", s, false, "not checked: no worst-case wind"));
+    } else {
+      const json& w = done["5-worst-case"];
+      const double dev = w["down"]["deviation_m"];
+      const double bound = w["bound_m"];
+      const double rel = std::abs(std::abs(dev) - bound) / bound;
+      claims.push_back(claim("replay_close_to_bound", s, rel <= c.replay_tolerance,
+                             "replayed dh(T) " + num(dev) + " m against " + num(bound) + " m (" +
+                                 num(100.0 * rel, 3) + " %)"));
+    }
+  }
+  // 4. The bound is non-decreasing in b.
+  {
+    const std::string s = "the bound is non-decreasing in b";
+    if (!step_ok(done, "3-bounds")) {
+      claims.push_back(claim("bound_monotone_in_b", s, false, "not checked: no sweep"));
+    } else {
+      bool holds = true;
+      std::string detail = "non-decreasing over every feasible b of the sweep";
+      double prev = -1.0;
+      double prev_b = 0.0;
+      for (const json& r : done["3-bounds"]["sweep"]) {
+        if (!r["feasible"].get<bool>()) continue;
+        const double v = r["bound_m"];
+        if (prev >= 0.0 && v < prev * (1.0 - kMonotoneTolerance)) {
+          holds = false;
+          detail = "bound " + num(v, 6) + " m at b = " + num(r["b"]) + " below " + num(prev, 6) + " m at b = " + num(prev_b);
+        }
+        prev = std::max(prev, v);
+        prev_b = r["b"];
+      }
+      claims.push_back(claim("bound_monotone_in_b", s, holds, detail));
+    }
+  }
+  return claims;
+}
+
+void write_report(const StudyConfig& c, const json& done, const json& claims, const std::string& study_dir) {
+  std::ostringstream r;
+  const json& p = c.paper;
+  const auto paper = [&](const char* key) { return p.contains(key) ? num(p[key]) : std::string("-"); };
+  r << "# Takeoff study: " << c.name << "\n\n";
+  bool all = true;
+  for (const json& cl : claims) all = all && cl["holds"].get<bool>();
+  r << (all ? "**All claims hold.**" : "**A CLAIM FAILS** (see Claims).") << "\n\n";
+  r << "Study file `" << c.file << "`, scenario `" << c.scenario_file << "`, campaign `" << c.campaign_file << "`.\n\n";
+
+  r << "## Results beside the reference paper\n\n| quantity | paper | this study |\n|---|---|---|\n";
+  const json nominal = done.value("1-nominal", json::object());
+  const json bounds = done.value("3-bounds", json::object());
+  const json worst = done.value("5-worst-case", json::object());
+  const json mc = done.value("6-montecarlo", json::object());
+  r << "| nominal altitude at the end [m] | about 7 | " << num(nominal.value("final_altitude_m", json())) << " |\n";
+  r << "| design bound b | " << paper("design_bound") << " | " << num(c.design_bound) << " ("
+    << num(disk_gain_margin_db(c.design_bound), 3) << " dB, " << num(disk_phase_margin_deg(c.design_bound), 3) << " deg) |\n";
+  if (bounds.contains("design"))
+    r << "| worst-case bound at the design b [m] | " << paper("design_bound_m") << " | "
+      << num(bounds["design"]["bound_m"]) << " |\n";
+  r << "| largest feasible b | " << paper("largest_feasible_bound") << " | " << num(bounds.value("largest_feasible_b", json()))
+    << (bounds.contains("largest_feasible_gain_margin_db")
+            ? " (" + num(bounds["largest_feasible_gain_margin_db"], 3) + " dB, " +
+                  num(bounds["largest_feasible_phase_margin_deg"], 3) + " deg)"
+            : std::string())
+    << " |\n";
+  r << "| first b whose bound reaches the ground | " << paper("impact_bound") << " (" << (p.contains("impact_margins") ? num(p["impact_margins"]) : "-")
+    << ") | " << num(bounds.value("impact_b", json()))
+    << (bounds.contains("impact_gain_margin_db")
+            ? " (" + num(bounds["impact_gain_margin_db"], 3) + " dB, " + num(bounds["impact_phase_margin_deg"], 3) + " deg" +
+                  (bounds.value("impact_by_infeasibility", false) ? "; no feasible bound beyond it" : "") + ")"
+            : std::string())
+    << " |\n";
+  r << "| clearance at the end (altitude - ground clearance) [m] | - | " << num(bounds.value("clearance_m", json())) << " |\n";
+  if (worst.contains("bound_m")) {
+    r << "| bound at b = " << num(c.replay_bound) << " [m] | " << paper("small_bound_m") << " | " << num(worst["bound_m"]) << " |\n";
+    if (worst.contains("down"))
+      r << "| worst-case wind replayed, dh(T) [m] | " << (p.contains("replay_deviation_m") ? "-" + num(p["replay_deviation_m"]) : "-")
+        << " | " << num(worst["down"]["deviation_m"]) << " (opposite sign: " << num(worst["replays"][0]["deviation_m"].get<double>() == worst["down"]["deviation_m"].get<double>() ? worst["replays"][1]["deviation_m"] : worst["replays"][0]["deviation_m"]) << ") |\n";
+  }
+  if (mc.contains("summary")) {
+    const json& end = mc["summary"]["deviation"]["end"];
+    r << "| Monte-Carlo runs (ok) | 1000 | " << mc["summary"]["runs"] << " (" << mc["summary"]["ok"] << ") |\n";
+    r << "| Monte-Carlo dh(t_end) min / median / max [m] | - | " << num(end["min"]) << " / " << num(end["quantiles"]["0.5"])
+      << " / " << num(end["max"]) << " |\n";
+  }
+  r << "| runtime: one bound | " << paper("bound_runtime") << " | "
+    << (bounds.contains("design") ? num(bounds["design"]["seconds"], 3) + " s" : "-") << " |\n";
+  r << "| runtime: sweep over b | " << paper("sweep_runtime") << " | " << (bounds.contains("seconds") ? num(bounds["seconds"], 3) + " s" : "-") << " |\n";
+  r << "| runtime: Monte-Carlo | " << paper("monte_carlo_runtime") << " | " << (mc.contains("seconds") ? num(mc["seconds"], 3) + " s" : "-") << " |\n";
+  double total = 0.0;
+  for (const auto& [k, v] : done.items()) total += v.value("seconds", 0.0);
+  r << "| runtime: whole chain | " << paper("chain_runtime") << " | " << num(total, 3) << " s |\n\n";
+
+  r << "## Claims\n\n| claim | holds | detail |\n|---|---|---|\n";
+  for (const json& cl : claims)
+    r << "| " << cl["statement"].get<std::string>() << " | " << (cl["holds"].get<bool>() ? "yes" : "**NO**") << " | "
+      << cl["detail"].get<std::string>() << " |\n";
+
+  r << "\n## Steps\n\n| step | seconds | outputs |\n|---|---|---|\n";
+  const std::pair<const char*, const char*> steps[] = {
+      {"1-nominal", "timeseries.csv, summary.json"},
+      {"2-linearize", "plant.mat, analysis.mat, problem.yaml, summary.json"},
+      {"3-bounds", "sweep.csv, step.json"},
+      {"4-horizons", "horizons.csv, step.json"},
+      {"5-worst-case", "wind_plus.csv, wind_minus.csv, replay_plus/, replay_minus/"},
+      {"6-montecarlo", "records.csv, records.jsonl, cdf.csv, envelope.csv, summary.json"}};
+  for (const auto& [name, outputs] : steps)
+    r << "| " << name << " | " << (done.contains(name) ? num(done[name].value("seconds", 0.0), 3) : "not run") << " | "
+      << outputs << " |\n";
+
+  if (done.contains("4-horizons")) {
+    r << "\n## Bounds over horizons (b = " << num(done["4-horizons"]["b"]) << ")\n\n| T after release [s] | bound [m] |\n|---|---|\n";
+    for (const json& h : done["4-horizons"]["records"]) r << "| " << num(h["horizon_s"]) << " | " << num(h["bound_m"]) << " |\n";
+  }
+  if (bounds.contains("sweep")) {
+    r << "\n## Sweep over b (Fig. 7)\n\n| b | gain / phase margin | feasible | bound [m] | seconds |\n|---|---|---|---|---|\n";
+    for (const json& s : bounds["sweep"])
+      r << "| " << num(s["b"]) << " | " << num(s["gain_margin_db"], 3) << " dB / " << num(s["phase_margin_deg"], 3) << " deg | "
+        << (s["feasible"].get<bool>() ? "yes" : "no") << " | " << num(s["bound_m"]) << " | " << num(s["seconds"], 3) << " |\n";
+  }
+  r << "\n## Figures\n\n![Fig. 7](figures/fig7_bound_vs_b.png)\n![Fig. 8](figures/fig8_worst_case_replay.png)\n"
+       "![Fig. 9a](figures/fig9a_cdf.png)\n![Fig. 9b](figures/fig9b_envelope.png)\n";
+  r << "\n## Settings and versions\n\n- linearisation: order " << c.order << ", grid " << c.grid_s << " s\n"
+    << "- IQC: design b " << c.design_bound << ", sweep from " << c.sweep.start << " in steps of " << c.sweep.step
+    << " to " << c.sweep.stop << " (edge to " << c.sweep.resolution << "), horizons b " << c.horizon_bound
+    << ", replay b " << c.replay_bound << "\n"
+    << "- hale " << HALE_VERSION << ", Eigen " << EIGEN_WORLD_VERSION << "." << EIGEN_MAJOR_VERSION << "."
+    << EIGEN_MINOR_VERSION << ", SUNDIALS " << SUNDIALS_VERSION << ", compiler " << __VERSION__ << "\n";
+  write_text_file(study_dir + "/report.md", r.str());
+}
+
+}  // namespace hale::study

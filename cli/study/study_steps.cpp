@@ -1,0 +1,314 @@
+// The study's steps (study_steps.hpp): thin sequences of library calls, results as JSON.
+#include "cli/study/study_steps.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "cli/takeoff_binding.hpp"
+#include "common/csv.hpp"
+#include "common/error.hpp"
+#include "iqc/analysis.hpp"
+#include "iqc/problem_file.hpp"
+#include "linearize/takeoff_analysis.hpp"
+#include "models/wind_series.hpp"
+#include "montecarlo/command.hpp"
+#include "sim/result_io.hpp"
+#include "sim/scenario.hpp"
+#include "sim/simulation.hpp"
+
+namespace hale::study {
+namespace {
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The nominal takeoff of the study: the scenario without wind and without sensor noise.
+const Overrides kNominal = {{"scenario.wind.enabled", "false"}, {"scenario.sensors.noise", "false"}};
+
+double final_value(const sim::SimulationResult& r, const std::string& channel) {
+  const int k = r.channel(channel);
+  if (k < 0 || r.history.rows() == 0) return std::nan("");
+  return r.history(r.history.rows() - 1, k);
+}
+
+iqc::AnalysisProblem load_analysis_problem(const StepContext& x) {
+  const std::string file = x.study_dir + "/2-linearize/problem.yaml";
+  iqc::AnalysisProblem p = iqc::load_problem(file).problem;
+  if (x.threads > 0) p.settings.optimizer.threads = x.threads;
+  return p;
+}
+
+// One robust bound at b (and final time tf_s if given) as a JSON record.
+json bound_record(iqc::AnalysisProblem p, double b, std::ostream& log, double tf_s = -1.0) {
+  p.uncertainty.set_bound(b);
+  if (tf_s > 0.0) {
+    p.horizon.tf_s = tf_s;
+    iqc::validate_horizon(p, "horizons_s");
+  }
+  const iqc::AnalysisResult r = iqc::analyse(p);
+  json j;
+  j["b"] = b;
+  j["final_time_s"] = p.horizon.tf_s;
+  j["feasible"] = r.feasible;
+  j["gamma"] = r.feasible ? json(r.gamma) : json(nullptr);
+  j["bound_m"] = r.feasible ? json(r.bound) : json(nullptr);
+  j["reason"] = r.reason;
+  j["nominal_gamma"] = r.nominal_gamma;
+  j["riccati_solves"] = r.riccati_solves;
+  j["seconds"] = r.seconds;
+  j["gain_margin_db"] = disk_gain_margin_db(b);
+  j["phase_margin_deg"] = disk_phase_margin_deg(b);
+  log << "    b = " << b << ", T = " << p.horizon.tf_s << " s: "
+      << (r.feasible ? "bound " + std::to_string(r.bound) + " m" : "infeasible (" + r.reason + ")") << " ("
+      << r.seconds << " s)\n";
+  return j;
+}
+
+void write_records_csv(const std::string& path, const json& records) {
+  std::vector<std::string> cols = {"b", "final_time_s", "feasible", "gamma", "bound_m", "gain_margin_db",
+                                   "phase_margin_deg", "riccati_solves", "seconds"};
+  Eigen::MatrixXd t(static_cast<Eigen::Index>(records.size()), static_cast<Eigen::Index>(cols.size()));
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    const json& r = records[i];
+    const auto row = static_cast<Eigen::Index>(i);
+    t(row, 0) = r["b"];
+    t(row, 1) = r["final_time_s"];
+    t(row, 2) = r["feasible"].get<bool>() ? 1.0 : 0.0;
+    t(row, 3) = r["gamma"].is_null() ? std::nan("") : r["gamma"].get<double>();
+    t(row, 4) = r["bound_m"].is_null() ? std::nan("") : r["bound_m"].get<double>();
+    t(row, 5) = r["gain_margin_db"];
+    t(row, 6) = r["phase_margin_deg"];
+    t(row, 7) = r["riccati_solves"];
+    t(row, 8) = r["seconds"];
+  }
+  write_csv_file(path, cols, t);
+}
+
+}  // namespace
+
+double disk_gain_margin_db(double b) { return 20.0 * std::log10((1.0 + b) / (1.0 - b)); }
+double disk_phase_margin_deg(double b) { return 2.0 * std::atan(b) * 180.0 / std::numbers::pi; }
+
+json step_nominal(const StudyConfig& c, const StepContext& x) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const sim::Scenario sc = sim::load_scenario(c.scenario_file, kNominal);
+  const sim::SimulationResult r = sim::simulate(sc);
+  sim::write_simulation_outputs(r, sc, x.dir);
+  json j;
+  j["status"] = sim::to_string(r.status);
+  j["reason"] = r.reason;
+  j["ok"] = r.status == sim::RunStatus::kOk;
+  j["release_s"] = sc.release_s;
+  j["end_s"] = sc.end_s;
+  j["final_altitude_m"] = final_value(r, "altitude_m");
+  j["min_altitude_after_release_m"] = r.min_altitude_after_release_m;
+  j["ground_clearance_m"] = sc.aircraft->ground_clearance_m;
+  // Height the CG can lose at the end before the airframe touches the ground.
+  j["clearance_at_end_m"] = final_value(r, "altitude_m") - sc.aircraft->ground_clearance_m;
+  j["seconds"] = seconds_since(t0);
+  return j;
+}
+
+json step_linearize(const StudyConfig& c, const StepContext& x) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const sim::Scenario sc = sim::load_scenario(c.scenario_file);
+  linearize::TakeoffAnalysisSettings s;
+  s.grid_s = c.grid_s;
+  s.order = c.order;
+  s.bound = c.design_bound;
+  s.wind.campaign_file = c.campaign_file;
+  const linearize::TakeoffAnalysis a = linearize::analyse_takeoff(sc, s);
+  if (a.ok) linearize::write_takeoff_analysis(a, s, x.dir);
+  json j;
+  j["ok"] = a.ok;
+  j["reason"] = a.reason;
+  if (a.ok) j["summary"] = linearize::summary_json(a, s);
+  j["order"] = a.ok ? a.reduced.models.front().nx() : 0;
+  j["nominal_gain"] = a.nominal_gain.gain;
+  j["nominal_gain_full"] = a.nominal_gain_full.gain;
+  j["disturbance_norm"] = a.wind.l2_norm;
+  j["horizon_s"] = {a.t0_s, a.tf_s};
+  j["seconds"] = seconds_since(t0);
+  return j;
+}
+
+json step_bounds(const StudyConfig& c, const StepContext& x) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::ostream& log = *x.log;
+  const iqc::AnalysisProblem p = load_analysis_problem(x);
+  const double clearance = (*x.done)["1-nominal"]["clearance_at_end_m"];
+  json j;
+  log << "    design bound:\n";
+  j["design"] = bound_record(p, c.design_bound, log);
+  // Fig. 7: coarse steps until infeasible, then bisection of the edge.
+  json sweep = json::array();
+  double last_feasible = -1.0;
+  double first_infeasible = -1.0;
+  for (int k = 0;; ++k) {
+    const double b = std::min(c.sweep.start + k * c.sweep.step, c.sweep.stop);
+    json r = bound_record(p, b, log);
+    const bool feasible = r["feasible"];
+    sweep.push_back(r);
+    if (!feasible) {
+      first_infeasible = b;
+      break;
+    }
+    last_feasible = b;
+    if (b >= c.sweep.stop) break;
+  }
+  if (first_infeasible > 0.0 && last_feasible >= 0.0) {
+    double lo = last_feasible;
+    double hi = first_infeasible;
+    while (hi - lo > c.sweep.resolution * (1.0 + 1e-9)) {
+      const double mid = 0.5 * (lo + hi);
+      json r = bound_record(p, mid, log);
+      (r["feasible"].get<bool>() ? lo : hi) = mid;
+      sweep.push_back(r);
+    }
+    last_feasible = lo;
+    first_infeasible = hi;
+  }
+  std::sort(sweep.begin(), sweep.end(), [](const json& a, const json& b) { return a["b"] < b["b"]; });
+  j["sweep"] = sweep;
+  j["largest_feasible_b"] = last_feasible >= 0.0 ? json(last_feasible) : json(nullptr);
+  j["first_infeasible_b"] = first_infeasible >= 0.0 ? json(first_infeasible) : json(nullptr);
+  // The first b whose bound exceeds the clearance at the end (or that has no bound at all).
+  double impact = -1.0;
+  for (const json& r : sweep)
+    if (!r["feasible"].get<bool>() || r["bound_m"].get<double>() > clearance) {
+      impact = r["b"];
+      break;
+    }
+  j["clearance_m"] = clearance;
+  j["impact_b"] = impact >= 0.0 ? json(impact) : json(nullptr);
+  j["impact_by_infeasibility"] = impact >= 0.0 && first_infeasible >= 0.0 && impact >= first_infeasible;
+  if (impact >= 0.0) {
+    j["impact_gain_margin_db"] = disk_gain_margin_db(impact);
+    j["impact_phase_margin_deg"] = disk_phase_margin_deg(impact);
+  }
+  if (last_feasible >= 0.0) {
+    j["largest_feasible_gain_margin_db"] = disk_gain_margin_db(last_feasible);
+    j["largest_feasible_phase_margin_deg"] = disk_phase_margin_deg(last_feasible);
+  }
+  write_records_csv(x.dir + "/sweep.csv", sweep);
+  j["seconds"] = seconds_since(t0);
+  return j;
+}
+
+json step_horizons(const StudyConfig& c, const StepContext& x) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const iqc::AnalysisProblem p = load_analysis_problem(x);
+  json records = json::array();
+  for (double T : c.horizons_s) {
+    json r = bound_record(p, c.horizon_bound, *x.log, p.horizon.t0_s + T);
+    r["horizon_s"] = T;
+    records.push_back(r);
+  }
+  write_records_csv(x.dir + "/horizons.csv", records);
+  json j;
+  j["b"] = c.horizon_bound;
+  j["release_s"] = p.horizon.t0_s;
+  j["records"] = records;
+  j["seconds"] = seconds_since(t0);
+  return j;
+}
+
+json step_worst_case(const StudyConfig& c, const StepContext& x) {
+  const auto t0 = std::chrono::steady_clock::now();
+  iqc::AnalysisProblem p = load_analysis_problem(x);
+  p.uncertainty.set_bound(c.replay_bound);
+  const iqc::AnalysisResult r = iqc::analyse(p);
+  json j;
+  j["b"] = c.replay_bound;
+  j["feasible"] = r.feasible;
+  j["reason"] = r.reason;
+  j["bound_m"] = r.feasible ? json(r.bound) : json(nullptr);
+  j["gamma"] = r.gamma;
+  j["nominal_gamma"] = r.nominal_gamma;
+  j["iqc_seconds"] = r.seconds;
+  if (!r.feasible) {
+    j["seconds"] = seconds_since(t0);
+    return j;
+  }
+  // The wind to replay: the exact worst case of the nominal system (Gramian and adjoint), as in
+  // the paper, whose bound at a small b it is compared with.
+  iqc::AnalysisProblem nominal = p;
+  nominal.uncertainty = iqc::IqcMultiplier();
+  const iqc::AnalysisResult rn = iqc::analyse(nominal);
+  const iqc::Signal sig = iqc::worst_case_disturbance(nominal, rn);
+  j["nominal_bound_m"] = rn.bound;
+  const std::string channel = p.plant.input_names.size() > static_cast<std::size_t>(p.nw)
+                                  ? p.plant.input_names[static_cast<std::size_t>(p.nw)]
+                                  : "wind_down_mps";
+  const double nominal_h = (*x.done)["1-nominal"]["final_altitude_m"];
+  // The disturbance set is symmetric: both signs are worst cases of |e(T)|; the nonlinear
+  // aircraft answers them differently, so both are replayed.
+  json replays = json::array();
+  for (double sign : {1.0, -1.0}) {
+    const std::string tag = sign > 0 ? "plus" : "minus";
+    Eigen::MatrixXd table(sig.values.rows(), 2);
+    for (Eigen::Index i = 0; i < sig.values.rows(); ++i) {
+      table(i, 0) = sig.times_s[static_cast<std::size_t>(i)];
+      table(i, 1) = sign * sig.values(i, 0);
+    }
+    const std::string wind_file = x.dir + "/wind_" + tag + ".csv";
+    write_csv_file(wind_file, {"time_s", channel}, table);
+    sim::Scenario sc = sim::load_scenario(c.scenario_file, {{"scenario.wind.enabled", "true"},
+                                                            {"scenario.sensors.noise", "false"}});
+    sc.wind.gust.reset();
+    sc.wind.turbulence.reset();
+    sc.wind.series = models::load_wind_series(wind_file);
+    sc.wind.series_file = wind_file;
+    const sim::SimulationResult sr = sim::simulate(sc);
+    sim::write_simulation_outputs(sr, sc, x.dir + "/replay_" + tag);
+    json rp;
+    rp["sign"] = sign;
+    rp["status"] = sim::to_string(sr.status);
+    rp["reason"] = sr.reason;
+    rp["final_altitude_m"] = final_value(sr, "altitude_m");
+    rp["deviation_m"] = final_value(sr, "altitude_m") - nominal_h;
+    replays.push_back(rp);
+  }
+  // The downward replay is the one that matters for the ground; report it first.
+  const bool minus_down = replays[1]["deviation_m"].get<double>() < replays[0]["deviation_m"].get<double>();
+  j["replays"] = replays;
+  j["down"] = replays[minus_down ? 1 : 0];
+  j["wind_l2_norm"] = sig.l2_norm;
+  j["seconds"] = seconds_since(t0);
+  return j;
+}
+
+json step_montecarlo(const StudyConfig& c, const StepContext& x) {
+  const auto t0 = std::chrono::steady_clock::now();
+  mc::CampaignOptions o;
+  o.campaign_file = c.campaign_file;
+  if (c.runs) o.runs = *c.runs;
+  o.threads = x.threads;
+  o.out_dir = x.dir;
+  o.resume = x.resume && fs::exists(x.dir + "/journal.jsonl");
+  const json& design = (*x.done)["3-bounds"]["design"];
+  if (!design["bound_m"].is_null()) o.bound = design["bound_m"].get<double>();
+  o.quiet = x.quiet;
+  std::ostringstream out;
+  const int code = mc::run_campaign_command(o, cli::bind_takeoff, out);
+  json j;
+  j["exit_code"] = code;
+  j["ok"] = code == 0;
+  j["output"] = out.str();
+  if (code == 0) {
+    std::ifstream in(x.dir + "/summary.json");
+    j["summary"] = json::parse(in);
+  }
+  j["seconds"] = seconds_since(t0);
+  return j;
+}
+
+}  // namespace hale::study

@@ -1,0 +1,40 @@
+#pragma once
+// The six steps of the study (study.hpp). Each writes its files into `dir` and returns its
+// results as JSON (kept in dir/step.json for --resume); earlier steps' results come in `done`.
+#include <nlohmann/json.hpp>
+
+#include <ostream>
+#include <string>
+
+#include "cli/study/study_config.hpp"
+
+namespace hale::study {
+
+struct StepContext {
+  std::string dir;            // this step's folder
+  std::string study_dir;      // the study's folder
+  int threads = 0;            // IQC population and Monte-Carlo threads (0: all cores)
+  bool resume = false;        // continue an interrupted Monte-Carlo campaign
+  bool quiet = false;
+  const nlohmann::json* done = nullptr;  // results of the finished steps, by step name
+  std::ostream* log = nullptr;
+};
+
+nlohmann::json step_nominal(const StudyConfig& c, const StepContext& x);
+nlohmann::json step_linearize(const StudyConfig& c, const StepContext& x);
+nlohmann::json step_bounds(const StudyConfig& c, const StepContext& x);
+nlohmann::json step_horizons(const StudyConfig& c, const StepContext& x);
+nlohmann::json step_worst_case(const StudyConfig& c, const StepContext& x);
+nlohmann::json step_montecarlo(const StudyConfig& c, const StepContext& x);
+
+// Gain and phase margin equivalents of the disk bound b: +-20 log10((1 + b) / (1 - b)) dB and
+// +-2 atan(b) (docs/linearize.md, Loop margins).
+double disk_gain_margin_db(double b);
+double disk_phase_margin_deg(double b);
+
+// The claims of the study (docs/study.md) from the steps' results, and the report.
+nlohmann::json check_claims(const StudyConfig& c, const nlohmann::json& done, const std::string& study_dir);
+void write_report(const StudyConfig& c, const nlohmann::json& done, const nlohmann::json& claims,
+                  const std::string& study_dir);
+
+}  // namespace hale::study

@@ -1,0 +1,41 @@
+# The takeoff study of the reference paper (Sec. IV) on the shipped HALE: hale study --out DIR.
+# Format: docs/study.md. Paths are relative to this file.
+name: takeoff
+scenario: ../scenarios/takeoff.yaml
+campaign: ../campaigns/takeoff.yaml
+
+linearize:
+  order: 12          # residualised analysis model (docs/linearize.md, Model reduction)
+  grid_s: 0.05
+
+iqc:
+  threads: 0         # 0: all cores
+  design_bound: 0.51 # paper: the FCS design margins, 9 dB and 55 deg
+  # Fig. 7: from start, in steps, until the bound is infeasible; then the edge is refined by
+  # bisection to `resolution` (the paper reduced its step near the failure region).
+  bound_sweep: {start: 0.001, step: 0.1, stop: 0.99, resolution: 0.01}
+  # Fig. 9b: bounds for final times release + T.
+  horizons_s: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
+  horizon_bound: 0.51
+  # Fig. 8: the worst-case wind at a small bound, replayed in the nonlinear simulation.
+  replay_bound: 0.001
+
+monte_carlo:
+  runs: 1000         # the campaign's own count unless set here
+
+claims:
+  replay_tolerance: 0.15   # |replayed deviation - bound| / bound at replay_bound
+
+# The reference paper's numbers, printed beside this project's in report.md.
+paper:
+  design_bound: 0.51
+  design_bound_m: 4.0
+  largest_feasible_bound: 0.53
+  impact_bound: 0.54
+  impact_margins: "10 dB, 57 deg"
+  small_bound_m: 4.1
+  replay_deviation_m: 3.8
+  bound_runtime: "about 150 s on 16 cores"
+  sweep_runtime: "up to 30 min on 16 cores"
+  monte_carlo_runtime: "about 1 h on 16 cores"
+  chain_runtime: "about 1.5 h on 16 cores"

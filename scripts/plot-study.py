@@ -1,0 +1,115 @@
+#!/usr/bin/env python3
+"""Figures of a takeoff study (hale study --out DIR): Fig. 7, 8, 9a and 9b of the reference paper
+as PNG and SVG in DIR/figures, from the files the study's steps wrote. Usage: plot-study.py DIR"""
+import csv
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        rows = [r for r in csv.reader(f) if r and not r[0].startswith("#")]
+    head, body = rows[0], rows[1:]
+    return {h: [float(r[i]) if r[i] not in ("", "nan") else float("nan") for r in body] for i, h in enumerate(head)}
+
+
+def save(fig, out, name):
+    for ext in ("png", "svg"):
+        fig.savefig(os.path.join(out, f"{name}.{ext}"), dpi=130, bbox_inches="tight")
+    plt.close(fig)
+
+
+def main(study):
+    out = os.path.join(study, "figures")
+    os.makedirs(out, exist_ok=True)
+    with open(os.path.join(study, "study.json")) as f:
+        steps = json.load(f)["steps"]
+    bounds = steps["3-bounds"]
+    design = bounds["design"]
+
+    # Fig. 7: worst-case bound against b.
+    sweep = [r for r in bounds["sweep"] if r["feasible"]]
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot([r["b"] for r in sweep], [r["bound_m"] for r in sweep], "o-", color="C0", label="IQC bound")
+    ax.axvline(design["b"], color="red", label=f"design margin b = {design['b']:g}")
+    ax.axhline(bounds["clearance_m"], color="k", ls="--", label="clearance at the end")
+    if bounds.get("first_infeasible_b") is not None:
+        ax.axvline(bounds["first_infeasible_b"], color="gray", ls=":", label="first infeasible b")
+    ax.set_xlabel("uncertainty bound b")
+    ax.set_ylabel("worst-case |dh(T)| [m]")
+    ax.set_title("Fig. 7: worst-case altitude deviation against b")
+    ax.grid(True)
+    ax.legend()
+    save(fig, out, "fig7_bound_vs_b")
+
+    # Fig. 8: nominal takeoff and the worst-case wind replayed.
+    nominal = read_csv(os.path.join(study, "1-nominal", "timeseries.csv"))
+    wc = steps["5-worst-case"]
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(6, 6), sharex=True)
+    a1.plot(nominal["time_s"], nominal["altitude_m"], color="k", label="nominal")
+    if "down" in wc:
+        tag = "plus" if wc["down"]["sign"] > 0 else "minus"
+        replay = read_csv(os.path.join(study, "5-worst-case", f"replay_{tag}", "timeseries.csv"))
+        wind = read_csv(os.path.join(study, "5-worst-case", f"wind_{tag}.csv"))
+        a1.plot(replay["time_s"], replay["altitude_m"], color="red", label="worst-case wind")
+        col = [k for k in wind if k != "time_s"][0]
+        a2.plot(wind["time_s"], wind[col], color="red")
+        a2.set_ylabel(f"{col}")
+    a1.set_ylabel("altitude [m]")
+    a1.set_title(f"Fig. 8: worst-case wind (b = {wc['b']:g}) in the nonlinear simulation")
+    a1.grid(True)
+    a1.legend()
+    a2.set_xlabel("time [s]")
+    a2.grid(True)
+    save(fig, out, "fig8_worst_case_replay")
+
+    # Fig. 9a: CDF of dh(t_end) against the bound.
+    mc = os.path.join(study, "6-montecarlo")
+    cdf = read_csv(os.path.join(mc, "cdf.csv"))
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.step(cdf["dev_altitude_m_end"], cdf["cdf"], where="post", color="C0", label="Monte-Carlo")
+    ax.fill_between(cdf["dev_altitude_m_end"], cdf["cdf_lower"], cdf["cdf_upper"], step="post", alpha=0.25,
+                    color="C0", label="DKW 95 % band")
+    b = design["bound_m"]
+    lo, hi = ax.get_xlim()
+    ax.axvspan(b, max(hi, 1.1 * b), color="red", alpha=0.2, label=f"beyond the bound {b:.3g} m")
+    ax.axvspan(min(lo, -1.1 * b), -b, color="red", alpha=0.2)
+    ax.set_xlabel("dh(t_end) [m]")
+    ax.set_ylabel("CDF")
+    ax.set_title("Fig. 9a: Monte-Carlo altitude deviation at the end")
+    ax.grid(True)
+    ax.legend()
+    save(fig, out, "fig9a_cdf")
+
+    # Fig. 9b: every run's dh(t) against the envelope of the bounds over horizons.
+    hz = steps["4-horizons"]
+    fig, ax = plt.subplots(figsize=(6, 4))
+    with open(os.path.join(mc, "reference.json")) as f:
+        t = json.load(f)["time_s"]
+    with open(os.path.join(mc, "records.jsonl")) as f:
+        for line in f:
+            r = json.loads(line)
+            if r.get("status") == "ok" and "deviation" in r:
+                ax.plot(t, r["deviation"], color="0.6", lw=0.3)
+    et = [hz["release_s"]] + [r["final_time_s"] for r in hz["records"] if r["feasible"]]
+    eb = [0.0] + [r["bound_m"] for r in hz["records"] if r["feasible"]]
+    ax.plot(et, eb, "o-", color="red", label=f"IQC envelope (b = {hz['b']:g})")
+    ax.plot(et, [-v for v in eb], "o-", color="red")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("dh(t) [m]")
+    ax.set_title("Fig. 9b: Monte-Carlo dh(t) and the worst-case envelope")
+    ax.grid(True)
+    ax.legend()
+    save(fig, out, "fig9b_envelope")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    main(sys.argv[1])
