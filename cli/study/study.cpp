@@ -106,6 +106,9 @@ int run_study(const StudyConfig& c, const StudyOptions& o, std::ostream& log) {
   for (const json& cl : claims) all = all && cl["holds"].get<bool>();
   write_text_file(o.out_dir + "/claims.json", claims.dump(2) + "\n");
 
+  json m = {{"study", c.file}, {"fingerprint", fp}, {"state", stopped.empty() ? "finished" : "stopped"},
+            {"stopped", stopped}, {"claims_hold", all}, {"steps", done}};
+  write_text_file(marker, m.dump(2) + "\n");  // the figures read the steps' results from it
   std::string figures_note;
   if (o.figures && stopped.empty()) {
     // Debian's interpreter, where python3-matplotlib installs, before any other on the PATH.
@@ -113,13 +116,13 @@ int run_study(const StudyConfig& c, const StudyOptions& o, std::ostream& log) {
     const std::string cmd = python + " \"" HALE_SCRIPTS_DIR "/plot-study.py\" \"" + o.out_dir + "\"";
     log << "figures: " << cmd << "\n";
     if (std::system(cmd.c_str()) != 0) {
-      figures_note = "the figures could not be made (python3 with matplotlib is needed: scripts/install-deps.sh)";
+      figures_note = "scripts/plot-study.py failed (it needs Debian's python3-matplotlib: scripts/install-deps.sh)";
       all = false;
     }
   }
   write_report(c, done, claims, o.out_dir);
-  json m = {{"study", c.file}, {"fingerprint", fp}, {"state", stopped.empty() ? "finished" : "stopped"},
-            {"stopped", stopped}, {"claims_hold", all}, {"figures", figures_note}, {"steps", done}};
+  m["claims_hold"] = all;
+  m["figures"] = figures_note;
   write_text_file(marker, m.dump(2) + "\n");
 
   for (const json& cl : claims)

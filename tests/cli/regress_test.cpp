@@ -2,7 +2,10 @@
 // reported as a regression (exit 1), and a different time grid is bad input (exit 2).
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include "cli_runner.hpp"
+#include "common/yaml_access.hpp"
 
 namespace hale::testing {
 namespace {
@@ -10,12 +13,21 @@ namespace {
 const std::string kTakeoff = "--scenario data/scenarios/takeoff.yaml --set scenario.timeline.end_s=10";
 const std::string kTolerance = "--tolerance data/baselines/takeoff-nominal/tolerance.yaml";
 
+// The shipped attitude gain times 1.1: a change a regression check must see, whatever is shipped.
+std::string changed_gain() {
+  const double k = number_at_path(load_yaml_file("data/hale/fcs.yaml"), "pitch.k_theta", "data/hale/fcs.yaml");
+  std::ostringstream s;
+  s.precision(17);
+  s << 1.1 * k;
+  return s.str();
+}
+
 TEST(Regress, UnchangedLawPassesAndChangedGainIsReported) {
   const std::string base = temp_dir("regress_base"), same = temp_dir("regress_same"),
                     changed = temp_dir("regress_changed"), shorter = temp_dir("regress_short");
   ASSERT_EQ(run_hale("sim " + kTakeoff + " --out " + base).exit_code, 0);
   ASSERT_EQ(run_hale("sim " + kTakeoff + " --out " + same).exit_code, 0);
-  ASSERT_EQ(run_hale("sim " + kTakeoff + " --set fcs.pitch.k_theta=1.3 --out " + changed).exit_code, 0);
+  ASSERT_EQ(run_hale("sim " + kTakeoff + " --set fcs.pitch.k_theta=" + changed_gain() + " --out " + changed).exit_code, 0);
   const CliResult ok = run_hale("regress --baseline " + base + " --run " + same + " " + kTolerance);
   EXPECT_EQ(ok.exit_code, 0) << ok.output;
   EXPECT_EQ(ok.output.find("REGRESSION"), std::string::npos) << ok.output;
@@ -26,6 +38,15 @@ TEST(Regress, UnchangedLawPassesAndChangedGainIsReported) {
   const CliResult grid = run_hale("regress --baseline " + base + " --run " + shorter + " " + kTolerance);
   EXPECT_EQ(grid.exit_code, 2) << grid.output;
   EXPECT_NE(grid.output.find("time grid"), std::string::npos) << grid.output;
+}
+
+// The committed gold standard (data/baselines/takeoff-nominal, regenerated and reviewed after an
+// intended change of the laws or the model) still describes the shipped takeoff.
+TEST(Regress, ShippedTakeoffMatchesTheGoldStandard) {
+  const std::string run = temp_dir("regress_shipped");
+  ASSERT_EQ(run_hale("sim --scenario data/scenarios/takeoff.yaml --out " + run).exit_code, 0);
+  const CliResult r = run_hale("regress --baseline data/baselines/takeoff-nominal --run " + run + " " + kTolerance);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
 }
 
 }  // namespace

@@ -1,0 +1,149 @@
+// hale study end to end on a reduced study (fewer runs, a coarse sweep, five horizons): the claims
+// are checked by the study itself and must hold; the figures' data files are checked here against
+// truths independent of the step that wrote them (the Gramian value of the linearisation, the
+// definition of an empirical CDF, the equality of two computations of the same bound).
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "cli_runner.hpp"
+
+namespace hale::testing {
+namespace {
+using nlohmann::json;
+
+json read_json(const std::string& path) {
+  std::ifstream in(path);
+  return json::parse(in);
+}
+
+// Rows of a CSV as numbers, header dropped.
+std::vector<std::vector<double>> read_rows(const std::string& path, std::vector<std::string>* header = nullptr) {
+  std::ifstream in(path);
+  std::string line;
+  std::vector<std::vector<double>> rows;
+  bool first = true;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::stringstream s(line);
+    std::string cell;
+    std::vector<double> row;
+    std::vector<std::string> names;
+    while (std::getline(s, cell, ',')) {
+      if (first) names.push_back(cell);
+      else row.push_back(std::stod(cell));
+    }
+    if (first) {
+      if (header != nullptr) *header = names;
+      first = false;
+    } else {
+      rows.push_back(row);
+    }
+  }
+  return rows;
+}
+
+bool is_png(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char sig[8] = {};
+  in.read(sig, 8);
+  return in && std::string(sig + 1, 3) == "PNG" && std::filesystem::file_size(path) > 10000;
+}
+
+const std::string kReduced =
+    " --set monte_carlo.runs=24 --set iqc.bound_sweep.start=0.001 --set iqc.bound_sweep.step=0.25"
+    " --set iqc.bound_sweep.stop=0.51 --set 'iqc.horizons_s=[2, 4, 6, 8, 10]' --quiet";
+
+TEST(Study, ReducedStudyHoldsItsClaimsAndWritesConsistentFigureData) {
+  const std::string dir = temp_dir("study");
+  const std::string config = std::string(HALE_SOURCE_DIR) + "/data/studies/takeoff.yaml";
+  const CliResult r = run_hale("study --config " + config + " --out " + dir + kReduced);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+
+  // Every claim was checked and holds.
+  const json claims = read_json(dir + "/claims.json");
+  ASSERT_EQ(claims.size(), 4u);
+  for (const json& c : claims) EXPECT_TRUE(c["holds"].get<bool>()) << c.dump();
+
+  const json study = read_json(dir + "/study.json");
+  const json& steps = study["steps"];
+  const double norm = steps["2-linearize"]["disturbance_norm"];
+  const double gramian = steps["2-linearize"]["nominal_gain"];
+
+  // Fig. 7 data: b = 0.001, 0.251, 0.501 and the stop 0.51, all feasible, bounds
+  // non-decreasing, the smallest b at least the nominal Gramian bound and close to it.
+  std::vector<std::string> head;
+  const auto sweep = read_rows(dir + "/3-bounds/sweep.csv", &head);
+  ASSERT_EQ(head.front(), "b");
+  ASSERT_GE(sweep.size(), 3u);
+  EXPECT_NEAR(sweep[0][0], 0.001, 1e-12);
+  EXPECT_GE(sweep[0][4], gramian * norm * (1.0 - 1e-4));
+  EXPECT_LE(sweep[0][4], gramian * norm * 1.01);
+  for (std::size_t i = 1; i < sweep.size(); ++i) {
+    EXPECT_EQ(sweep[i][2], 1.0);
+    EXPECT_GE(sweep[i][4], sweep[i - 1][4] * (1.0 - 1e-4));
+    // Disk margin equivalents of b: 20 log10((1+b)/(1-b)) dB and 2 atan(b).
+    EXPECT_NEAR(sweep[i][5], 20.0 * std::log10((1 + sweep[i][0]) / (1 - sweep[i][0])), 1e-9);
+    EXPECT_NEAR(sweep[i][6], 2.0 * std::atan(sweep[i][0]) * 180.0 / M_PI, 1e-9);
+  }
+  // Fig. 9b data: T = 10 s after release is the design problem itself, computed again.
+  const auto hz = read_rows(dir + "/4-horizons/horizons.csv");
+  ASSERT_EQ(hz.size(), 5u);
+  EXPECT_LT(hz[0][4], hz[4][4]);
+  EXPECT_NEAR(hz[4][4], steps["3-bounds"]["design"]["bound_m"].get<double>(), 1e-3 * hz[4][4]);
+  // Fig. 9a data: an empirical CDF of the 24 runs: k/n at the sorted values, the band around it.
+  const auto cdf = read_rows(dir + "/6-montecarlo/cdf.csv");
+  ASSERT_EQ(cdf.size(), 24u);
+  for (std::size_t i = 0; i < cdf.size(); ++i) {
+    EXPECT_NEAR(cdf[i][1], static_cast<double>(i + 1) / 24.0, 1e-12);
+    if (i > 0) {
+      EXPECT_GE(cdf[i][0], cdf[i - 1][0]);
+    }
+    EXPECT_LE(cdf[i][2], cdf[i][1]);
+    EXPECT_GE(cdf[i][3], cdf[i][1]);
+  }
+  // Fig. 8 data: the replayed wind has the disturbance norm (trapezoidal quadrature).
+  const int sign = steps["5-worst-case"]["down"]["sign"].get<double>() > 0 ? 1 : -1;
+  const auto wind = read_rows(dir + "/5-worst-case/wind_" + std::string(sign > 0 ? "plus" : "minus") + ".csv");
+  double energy = 0.0;
+  for (std::size_t i = 1; i < wind.size(); ++i)
+    energy += 0.5 * (wind[i][1] * wind[i][1] + wind[i - 1][1] * wind[i - 1][1]) * (wind[i][0] - wind[i - 1][0]);
+  EXPECT_NEAR(std::sqrt(energy), norm, 2e-3 * norm);
+  for (const char* f : {"fig7_bound_vs_b", "fig8_worst_case_replay", "fig9a_cdf", "fig9b_envelope"}) {
+    EXPECT_TRUE(is_png(dir + "/figures/" + f + ".png")) << f;
+    EXPECT_TRUE(std::filesystem::exists(dir + "/figures/" + f + ".svg")) << f;
+  }
+  std::ifstream report(dir + "/report.md");
+  const std::string text((std::istreambuf_iterator<char>(report)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("All claims hold"), std::string::npos);
+
+  // --resume keeps every finished step and reproduces the claims.
+  const CliResult again = run_hale("study --config " + config + " --out " + dir + " --resume" + kReduced);
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_NE(again.output.find("[6/6] Monte-Carlo campaign: done before, kept"), std::string::npos) << again.output;
+  EXPECT_EQ(read_json(dir + "/claims.json"), claims);
+  // Without --resume an existing study is not overwritten; with other settings it is not resumed.
+  EXPECT_EQ(run_hale("study --config " + config + " --out " + dir + kReduced).exit_code, 2);
+  EXPECT_EQ(run_hale("study --config " + config + " --out " + dir + " --resume" + kReduced +
+                     " --set monte_carlo.runs=25")
+                .exit_code,
+            2);
+}
+
+TEST(Study, BadStudyFileNamesTheKey) {
+  const std::string dir = temp_dir("study_bad");
+  const std::string config = std::string(HALE_SOURCE_DIR) + "/data/studies/takeoff.yaml";
+  const CliResult r = run_hale("study --config " + config + " --out " + dir + " --set iqc.design_bound=1.5");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("iqc.design_bound"), std::string::npos) << r.output;
+  const CliResult h = run_hale("study --config " + config + " --out " + dir + " --set 'iqc.horizons_s=[5, 3]'");
+  EXPECT_EQ(h.exit_code, 2) << h.output;
+  EXPECT_NE(h.output.find("horizons_s"), std::string::npos) << h.output;
+}
+
+}  // namespace
+}  // namespace hale::testing
