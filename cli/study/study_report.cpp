@@ -38,6 +38,16 @@ std::string num(const json& v, int digits = 4) {
 
 bool step_ok(const json& done, const char* step) { return done.contains(step); }
 
+// Markdown table cells: a '|' of |dh| would end the cell.
+std::string cell(const std::string& text) {
+  std::string out;
+  for (char ch : text) {
+    if (ch == '|') out += '\\';
+    out += ch;
+  }
+  return out;
+}
+
 // The envelope of Fig. 9b: zero at release, the bound of horizon T at release + T, linear in
 // between (as the paper draws it), held after the last horizon.
 double envelope_at(const json& horizons, double t) {
@@ -177,14 +187,20 @@ void write_report(const StudyConfig& c, const json& done, const json& claims, co
   if (bounds.contains("design"))
     r << "| worst-case bound at the design b [m] | " << paper("design_bound_m") << " | "
       << num(bounds["design"]["bound_m"]) << " |\n";
-  r << "| largest feasible b | " << paper("largest_feasible_bound") << " | " << num(bounds.value("largest_feasible_b", json()))
+  const bool edge_found = !bounds.value("first_infeasible_b", json()).is_null();
+  r << "| largest feasible b | " << paper("largest_feasible_bound") << " | "
+    << (edge_found || !bounds.contains("largest_feasible_b") ? "" : "at least ")
+    << num(bounds.value("largest_feasible_b", json()))
     << (bounds.contains("largest_feasible_gain_margin_db")
             ? " (" + num(bounds["largest_feasible_gain_margin_db"], 3) + " dB, " +
                   num(bounds["largest_feasible_phase_margin_deg"], 3) + " deg)"
             : std::string())
     << " |\n";
   r << "| first b whose bound reaches the ground | " << paper("impact_bound") << " (" << (p.contains("impact_margins") ? num(p["impact_margins"]) : "-")
-    << ") | " << num(bounds.value("impact_b", json()))
+    << ") | "
+    << (bounds.value("impact_b", json()).is_null() && bounds.contains("sweep")
+            ? "none up to b = " + num(bounds["sweep"].back()["b"])
+            : num(bounds.value("impact_b", json())))
     << (bounds.contains("impact_gain_margin_db")
             ? " (" + num(bounds["impact_gain_margin_db"], 3) + " dB, " + num(bounds["impact_phase_margin_deg"], 3) + " deg" +
                   (bounds.value("impact_by_infeasibility", false) ? "; no feasible bound beyond it" : "") + ")"
@@ -213,8 +229,8 @@ void write_report(const StudyConfig& c, const json& done, const json& claims, co
 
   r << "## Claims\n\n| claim | holds | detail |\n|---|---|---|\n";
   for (const json& cl : claims)
-    r << "| " << cl["statement"].get<std::string>() << " | " << (cl["holds"].get<bool>() ? "yes" : "**NO**") << " | "
-      << cl["detail"].get<std::string>() << " |\n";
+    r << "| " << cell(cl["statement"].get<std::string>()) << " | " << (cl["holds"].get<bool>() ? "yes" : "**NO**")
+      << " | " << cell(cl["detail"].get<std::string>()) << " |\n";
 
   r << "\n## Steps\n\n| step | seconds | outputs |\n|---|---|---|\n";
   const std::pair<const char*, const char*> steps[] = {
