@@ -36,13 +36,15 @@ def main(study):
     # Fig. 7: worst-case bound against b.
     sweep = [r for r in bounds["sweep"] if r["feasible"]]
     fig, ax = plt.subplots(figsize=(6, 4))
-    ax.plot([r["b"] for r in sweep], [r["bound_m"] for r in sweep], "o-", color="C0", label="IQC bound")
+    ax.semilogy([r["b"] for r in sweep], [r["bound_m"] for r in sweep], "o-", color="C0", label="IQC bound")
     ax.axvline(design["b"], color="red", label=f"design margin b = {design['b']:g}")
+    if design["feasible"]:
+        ax.plot([design["b"]], [design["bound_m"]], "s", color="red")
     ax.axhline(bounds["clearance_m"], color="k", ls="--", label="clearance at the end")
     if bounds.get("first_infeasible_b") is not None:
         ax.axvline(bounds["first_infeasible_b"], color="gray", ls=":", label="first infeasible b")
     ax.set_xlabel("uncertainty bound b")
-    ax.set_ylabel("worst-case |dh(T)| [m]")
+    ax.set_ylabel("worst-case |dh(T)| [m] (log scale)")
     ax.set_title("Fig. 7: worst-case altitude deviation against b")
     ax.grid(True)
     ax.legend()

@@ -147,10 +147,13 @@ json check_claims(const StudyConfig& c, const json& done, const std::string& stu
       claims.push_back(claim("bound_monotone_in_b", s, false, "not checked: no sweep"));
     } else {
       bool holds = true;
-      std::string detail = "non-decreasing over every feasible b of the sweep";
+      std::string detail = "non-decreasing over every feasible b computed (the sweep and the design b)";
       double prev = -1.0;
       double prev_b = 0.0;
-      for (const json& r : done["3-bounds"]["sweep"]) {
+      json points = done["3-bounds"]["sweep"];
+      points.push_back(done["3-bounds"]["design"]);
+      std::stable_sort(points.begin(), points.end(), [](const json& a, const json& b) { return a["b"] < b["b"]; });
+      for (const json& r : points) {
         if (!r["feasible"].get<bool>()) continue;
         const double v = r["bound_m"];
         if (prev >= 0.0 && v < prev * (1.0 - kMonotoneTolerance)) {

@@ -2,6 +2,10 @@
 #include "cli/study/study_steps.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -47,7 +51,7 @@ iqc::AnalysisProblem load_analysis_problem(const StepContext& x) {
 }
 
 // One robust bound at b (and final time tf_s if given) as a JSON record.
-json bound_record(iqc::AnalysisProblem p, double b, std::ostream& log, double tf_s = -1.0) {
+json bound_record_quiet(iqc::AnalysisProblem p, double b, double tf_s, std::string& line) {
   p.uncertainty.set_bound(b);
   if (tf_s > 0.0) {
     p.horizon.tf_s = tf_s;
@@ -66,10 +70,60 @@ json bound_record(iqc::AnalysisProblem p, double b, std::ostream& log, double tf
   j["seconds"] = r.seconds;
   j["gain_margin_db"] = disk_gain_margin_db(b);
   j["phase_margin_deg"] = disk_phase_margin_deg(b);
-  log << "    b = " << b << ", T = " << p.horizon.tf_s << " s: "
-      << (r.feasible ? "bound " + std::to_string(r.bound) + " m" : "infeasible (" + r.reason + ")") << " ("
-      << r.seconds << " s)\n";
+  std::ostringstream l;
+  l << "    b = " << b << ", T = " << p.horizon.tf_s << " s: "
+    << (r.feasible ? "bound " + std::to_string(r.bound) + " m" : "infeasible (" + r.reason + ")") << " ("
+    << r.seconds << " s)\n";
+  line = l.str();
   return j;
+}
+
+json bound_record(const iqc::AnalysisProblem& p, double b, std::ostream& log, double tf_s = -1.0) {
+  std::string line;
+  json j = bound_record_quiet(p, b, tf_s, line);
+  log << line << std::flush;
+  return j;
+}
+
+// Independent bounds (b, final time) computed concurrently, one single-threaded analysis per
+// worker: the population of one analysis does not keep two cores busy (its bisections are
+// sequential), whole analyses do. Each analysis is deterministic for any thread count, so the
+// results do not depend on the schedule; they come back in the order of `cases`.
+std::vector<json> bound_records(const iqc::AnalysisProblem& p, const std::vector<std::pair<double, double>>& cases,
+                                int workers, std::ostream& log) {
+  std::vector<json> out(cases.size());
+  if (workers <= 1 || cases.size() <= 1) {
+    for (std::size_t i = 0; i < cases.size(); ++i) out[i] = bound_record(p, cases[i].first, log, cases[i].second);
+    return out;
+  }
+  iqc::AnalysisProblem single = p;
+  single.settings.optimizer.threads = 1;
+  std::atomic<std::size_t> next{0};
+  std::mutex log_mutex;
+  std::exception_ptr failure;
+  std::vector<std::thread> pool;
+  for (int w = 0; w < std::min<int>(workers, static_cast<int>(cases.size())); ++w)
+    pool.emplace_back([&] {
+      for (std::size_t i = next++; i < cases.size(); i = next++) {
+        try {
+          std::string line;
+          out[i] = bound_record_quiet(single, cases[i].first, cases[i].second, line);
+          const std::lock_guard lock(log_mutex);
+          log << line << std::flush;
+        } catch (...) {
+          const std::lock_guard lock(log_mutex);
+          if (!failure) failure = std::current_exception();
+        }
+      }
+    });
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  return out;
+}
+
+int worker_count(const StepContext& x) {
+  const int hw = static_cast<int>(std::thread::hardware_concurrency());
+  return x.threads > 0 ? x.threads : std::max(hw, 1);
 }
 
 void write_records_csv(const std::string& path, const json& records) {
@@ -152,17 +206,34 @@ json step_bounds(const StudyConfig& c, const StepContext& x) {
   json sweep = json::array();
   double last_feasible = -1.0;
   double first_infeasible = -1.0;
+  std::vector<double> coarse;
   for (int k = 0;; ++k) {
     const double b = std::min(c.sweep.start + k * c.sweep.step, c.sweep.stop);
-    json r = bound_record(p, b, log);
-    const bool feasible = r["feasible"];
-    sweep.push_back(r);
-    if (!feasible) {
-      first_infeasible = b;
-      break;
-    }
-    last_feasible = b;
+    coarse.push_back(b);
     if (b >= c.sweep.stop) break;
+  }
+  // In waves of one point per worker, stopping after the first wave with an infeasible b.
+  const int workers = worker_count(x);
+  for (std::size_t k = 0; k < coarse.size() && first_infeasible < 0.0;) {
+    std::vector<std::pair<double, double>> wave;
+    for (; k < coarse.size() && wave.size() < static_cast<std::size_t>(workers); ++k) wave.emplace_back(coarse[k], -1.0);
+    for (json& r : bound_records(p, wave, workers, log)) {
+      const double b = r["b"];
+      if (first_infeasible >= 0.0 && b > first_infeasible) continue;  // beyond the edge: not needed
+      sweep.push_back(r);
+      if (r["feasible"].get<bool>())
+        last_feasible = std::max(last_feasible, b);
+      else if (first_infeasible < 0.0 || b < first_infeasible)
+        first_infeasible = b;
+    }
+  }
+  // Feasible points above the first infeasible one would make the edge ambiguous: keep the
+  // contiguous feasible range only.
+  if (first_infeasible >= 0.0) {
+    last_feasible = -1.0;
+    for (const json& r : sweep)
+      if (r["feasible"].get<bool>() && r["b"].get<double>() < first_infeasible)
+        last_feasible = std::max(last_feasible, r["b"].get<double>());
   }
   if (first_infeasible > 0.0 && last_feasible >= 0.0) {
     double lo = last_feasible;
@@ -206,10 +277,13 @@ json step_bounds(const StudyConfig& c, const StepContext& x) {
 json step_horizons(const StudyConfig& c, const StepContext& x) {
   const auto t0 = std::chrono::steady_clock::now();
   const iqc::AnalysisProblem p = load_analysis_problem(x);
+  std::vector<std::pair<double, double>> cases;
+  for (double T : c.horizons_s) cases.emplace_back(c.horizon_bound, p.horizon.t0_s + T);
   json records = json::array();
-  for (double T : c.horizons_s) {
-    json r = bound_record(p, c.horizon_bound, *x.log, p.horizon.t0_s + T);
-    r["horizon_s"] = T;
+  const std::vector<json> found = bound_records(p, cases, worker_count(x), *x.log);
+  for (std::size_t i = 0; i < found.size(); ++i) {
+    json r = found[i];
+    r["horizon_s"] = c.horizons_s[i];
     records.push_back(r);
   }
   write_records_csv(x.dir + "/horizons.csv", records);

@@ -68,6 +68,17 @@ TEST(Study, ReducedStudyHoldsItsClaimsAndWritesConsistentFigureData) {
   const json claims = read_json(dir + "/claims.json");
   ASSERT_EQ(claims.size(), 4u);
   for (const json& c : claims) EXPECT_TRUE(c["holds"].get<bool>()) << c.dump();
+  // The envelope claim recomputed from the two files it rests on: at every horizon time
+  // release + T, every run's |dh| (envelope.csv, min and max over the runs) is at most the bound.
+  {
+    const auto env = read_rows(dir + "/6-montecarlo/envelope.csv");
+    const auto hz = read_rows(dir + "/4-horizons/horizons.csv");
+    for (const auto& h : hz)
+      for (const auto& e : env)
+        if (std::abs(e[0] - h[1]) < 1e-9) {
+          EXPECT_LE(std::max(std::abs(e[1]), std::abs(e[2])), h[4]) << "t = " << e[0];
+        }
+  }
 
   const json study = read_json(dir + "/study.json");
   const json& steps = study["steps"];
