@@ -52,8 +52,9 @@ void BM_SingleRiccatiSolve(benchmark::State& state) {
   const std::vector<double> theta(static_cast<std::size_t>(p.uncertainty.num_parameters()), 0.0);
   const Eigen::MatrixXd M = p.uncertainty.matrix(theta);
   hale::iqc::RdeOptions opt;
-  opt.ode.linear_solver = state.range(0) == 0 ? hale::iqc::LinearSolverKind::kKrylovLyapunov
-                                              : hale::iqc::LinearSolverKind::kDense;
+  opt.ode.linear_solver = state.range(0) == 0   ? hale::iqc::LinearSolverKind::kNewtonLyapunov
+                          : state.range(0) == 1 ? hale::iqc::LinearSolverKind::kKrylovLyapunov
+                                                : hale::iqc::LinearSolverKind::kDense;
   const hale::iqc::ExtendedSizes sz{p.nw, p.nd(), p.uncertainty.nz(), p.ne()};
   hale::iqc::RdeResult r;
   for (auto _ : state) r = hale::iqc::solve_rde(H, sz, M, 50.0, p.metric, p.horizon, opt);
@@ -61,7 +62,7 @@ void BM_SingleRiccatiSolve(benchmark::State& state) {
   state.counters["rhs_evals"] = static_cast<double>(r.stats.rhs_evals);
   state.counters["feasible"] = r.feasible() ? 1 : 0;
 }
-BENCHMARK(BM_SingleRiccatiSolve)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SingleRiccatiSolve)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -69,8 +69,13 @@ BisectionResult gain_for_multiplier(const AnalysisProblem& p, const LtvSystem& H
                                     double upper_known) {
   const Eigen::MatrixXd M = p.uncertainty.matrix(theta);
   const ExtendedSizes sz = sizes_of(p);
-  return bisect_gamma([&](double g) { return solve_rde(H, sz, M, g, p.metric, p.horizon, rde); },
-                      lower, guess, options, upper_known);
+  SearchStart start;
+  start.lower = lower;
+  start.guess = guess;
+  start.upper = upper_known;
+  start.t0_s = p.horizon.t0_s;
+  return search_gamma([&](double g) { return solve_rde(H, sz, M, g, p.metric, p.horizon, rde); },
+                      start, options);
 }
 
 AnalysisResult analyse(const AnalysisProblem& p) {
@@ -85,45 +90,106 @@ AnalysisResult analyse(const AnalysisProblem& p) {
   const auto box = p.uncertainty.parameters();
   std::atomic<long> member_solves{0};
 
-  // Lazy objective: feasibility at the parent's gamma first; a bisection only for winners.
-  // Members are explored with a looser Riccati tolerance; the final bound is re-verified at the
-  // problem's tolerance, so this only steers the search.
+  // Lazy objective: feasibility at the parent's gamma first; a search only for winners. A trial
+  // must beat its parent by more than the search resolution (a value within it is a tie, and
+  // resolving it would only reproduce the parent's value). Members are explored with a looser
+  // Riccati tolerance; the final bound is re-verified at the problem's tolerance, so this only
+  // steers the search.
   RdeOptions member_rde = p.settings.rde;
   member_rde.ode.rel_tol = std::max(p.settings.member_rel_tol, p.settings.rde.ode.rel_tol);
-  auto objective = [&](const std::vector<double>& theta, double threshold) {
+  const ExtendedSizes sz = sizes_of(p);
+  auto make_objective = [&](const BisectionOptions& search) {
+   return [&, search](const std::vector<double>& theta, const LazyValue& parent) {
+    const double member_tol = search.rel_tol;
     LazyValue v;
-    BisectionResult r;
-    if (std::isfinite(threshold)) {
-      const Eigen::MatrixXd M = p.uncertainty.matrix(theta);
-      const RdeResult probe =
-          solve_rde(H, sizes_of(p), M, threshold, p.metric, p.horizon, member_rde);
+    const Eigen::MatrixXd M = p.uncertainty.matrix(theta);
+    auto test = [&](double g) { return solve_rde(H, sz, M, g, p.metric, p.horizon, member_rde); };
+    SearchStart from;
+    from.lower = lower;
+    from.guess = guess;
+    from.t0_s = p.horizon.t0_s;
+    if (std::isfinite(parent.value)) {
+      const double g = parent.value * (1.0 - member_tol);
+      if (!(g > lower)) return v;  // cannot beat the parent: the nominal gain is a lower bound
+      const RdeResult probe = test(g);
       member_solves += 1;
-      if (!probe.feasible()) return v;  // cannot beat the parent
-      r = gain_for_multiplier(p, H, theta, lower, threshold, p.settings.bisection, member_rde,
-                              threshold);
-    } else {
-      r = gain_for_multiplier(p, H, theta, lower, guess, p.settings.bisection, member_rde);
+      if (!probe.feasible()) return v;
+      from.upper = g;
+      from.upper_margin = probe.margin;
+      from.slope_hint = parent.aux;
     }
+    const BisectionResult r = search_gamma(test, from, search);
     member_solves += r.solves;
     if (r.feasible) {
       v.value = r.gamma;
       v.beats = true;
+      v.aux = std::isfinite(r.margin_slope) ? r.margin_slope : parent.aux;
     }
     return v;
+   };
   };
+  const LazyObjective objective = make_objective(p.settings.bisection);
 
   std::vector<double> best_theta = centre(box);
+  SearchStart final_start;
+  final_start.lower = lower;
+  final_start.guess = guess;
+  final_start.t0_s = p.horizon.t0_s;
   if (!box.empty()) {
-    const LshadeResult opt = lshade_minimize(objective, box, p.settings.optimizer, {best_theta});
+    LshadeResult opt = lshade_minimize(objective, box, p.settings.optimizer, {best_theta});
+    if (p.settings.polish) {
+      // Compass search in the search coordinates (log scales: large relative changes) and in
+      // the coordinates in which M is linear (where gamma* is quasi-convex), at a finer search
+      // resolution.
+      BisectionOptions fine_members = p.settings.bisection;
+      fine_members.rel_tol = p.settings.polish_rel_tol;
+      PolishOptions po;
+      po.threads = p.settings.optimizer.threads;
+      PolishCoordinates search_coords;
+      search_coords.to_linear = [&](const std::vector<double>& th, std::vector<double>& y,
+                                    std::vector<double>& scale) {
+        y = th;
+        scale.resize(box.size());
+        for (std::size_t j = 0; j < box.size(); ++j) scale[j] = 0.5 * (box[j].upper - box[j].lower);
+      };
+      search_coords.to_theta = [](const std::vector<double>& y, std::vector<double>& th) {
+        th = y;
+        return true;
+      };
+      PolishCoordinates linear_coords;
+      linear_coords.to_linear = [&](const std::vector<double>& th, std::vector<double>& y,
+                                    std::vector<double>& scale) {
+        p.uncertainty.linear_coordinates(th, y, scale);
+      };
+      linear_coords.to_theta = [&](const std::vector<double>& y, std::vector<double>& th) {
+        return p.uncertainty.theta_from_linear(y, th);
+      };
+      const LshadeResult pol = compass_polish(make_objective(fine_members), box, opt, po,
+                                              {search_coords, linear_coords});
+      opt.best_x = pol.best_x;
+      opt.best_value = pol.best_value;
+      opt.best_aux = pol.best_aux;
+      out.polish_iterations = pol.generations;
+    }
     best_theta = opt.best_x;
     out.optimizer_generations = opt.generations;
     out.optimizer_evaluations = opt.evaluations;
+    if (std::isfinite(opt.best_value)) {
+      // Start at the member's value (verified at the looser tolerance), stepping up by 1 % if the
+      // tighter tolerance moves gamma* above it, with the member's margin slope as the model.
+      final_start.guess = opt.best_value;
+      final_start.growth = 1.01;
+      final_start.slope_hint = opt.best_aux;
+    }
   }
 
   // Final refinement of the best multiplier to the final tolerance.
   BisectionOptions fine = p.settings.bisection;
   fine.rel_tol = p.settings.final_rel_tol;
-  const BisectionResult final_r = gain_for_multiplier(p, H, best_theta, lower, guess, fine);
+  const Eigen::MatrixXd M_best = p.uncertainty.matrix(best_theta);
+  const BisectionResult final_r = search_gamma(
+      [&](double g) { return solve_rde(H, sz, M_best, g, p.metric, p.horizon, p.settings.rde); },
+      final_start, fine);
   out.bisection_iterations = final_r.solves;
   solves += member_solves.load() + final_r.solves;
   out.riccati_solves = solves;

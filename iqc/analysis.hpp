@@ -21,6 +21,8 @@ struct AnalysisSettings {
   BisectionOptions bisection;    // for optimiser members (coarse)
   double final_rel_tol = 1e-5;   // refinement of the best multiplier
   LshadeOptions optimizer;
+  bool polish = true;            // compass search from the optimiser's best point
+  double polish_rel_tol = 1e-4;  // search resolution of the polish
   MatrixOdeOptions gramian;
   int worst_case_samples = 1001;
 };
@@ -50,6 +52,7 @@ struct AnalysisResult {
   int bisection_iterations = 0;  // solves of the final refinement
   int optimizer_generations = 0;
   int optimizer_evaluations = 0;
+  int polish_iterations = 0;
   long riccati_solves = 0;
   MatrixOdeStats stats;
   double seconds = 0.0;

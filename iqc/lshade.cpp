@@ -11,9 +11,16 @@
 namespace hale::iqc {
 namespace {
 
+// A member whose value is unknown (it did not beat the best member when it was first tested)
+// ranks last, below every member with a value; its trials must beat the best member.
 struct Member {
   std::vector<double> x;
   double f = std::numeric_limits<double>::infinity();
+  double aux = std::numeric_limits<double>::quiet_NaN();
+  [[nodiscard]] bool resolved() const { return std::isfinite(f); }
+  [[nodiscard]] LazyValue as_parent(const Member& best) const {
+    return resolved() ? LazyValue{f, true, aux} : LazyValue{best.f, true, best.aux};
+  }
 };
 
 // Cauchy(location, scale) from one uniform draw.
@@ -61,28 +68,43 @@ LshadeResult lshade_minimize(const LazyObjective& objective, const std::vector<P
   if (D == 0) pop.resize(1);
 
   auto evaluate_all = [&](const std::vector<std::vector<double>>& xs,
-                          const std::vector<double>& thresholds) {
+                          const std::vector<LazyValue>& parents) {
     std::vector<LazyValue> out(xs.size());
     const long n = static_cast<long>(xs.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
     for (long i = 0; i < n; ++i) {
       const auto k = static_cast<std::size_t>(i);
-      out[k] = objective(xs[k], thresholds[k]);
+      out[k] = objective(xs[k], parents[k]);
     }
     return out;
   };
 
   {
-    // The first member is evaluated fully; the others only where they beat it (a member that
-    // cannot beat the current best keeps the best's value as its threshold, so its trials must
-    // beat that). This skips a full bisection per initial member.
-    const auto first = evaluate_all({pop[0].x}, {std::numeric_limits<double>::infinity()});
+    // The first member is evaluated fully; the others only where they beat the best so far, in
+    // batches of fixed size (a member that cannot beat the current best keeps the best's value
+    // as its threshold, so its trials must beat that). This skips a full bisection per initial
+    // member.
+    const auto first = evaluate_all({pop[0].x}, {LazyValue{}});
     pop[0].f = first[0].value;
-    std::vector<std::vector<double>> xs;
-    for (std::size_t i = 1; i < pop.size(); ++i) xs.push_back(pop[i].x);
-    const auto vals = evaluate_all(xs, std::vector<double>(xs.size(), pop[0].f));
-    for (std::size_t i = 1; i < pop.size(); ++i)
-      pop[i].f = vals[i - 1].beats ? vals[i - 1].value : pop[0].f;
+    pop[0].aux = first[0].aux;
+    std::size_t best = 0;
+    const auto batch = static_cast<std::size_t>(std::max(opt.init_batch, 1));
+    for (std::size_t b = 1; b < pop.size(); b += batch) {
+      const std::size_t e = std::min(pop.size(), b + batch);
+      std::vector<std::vector<double>> xs;
+      for (std::size_t i = b; i < e; ++i) xs.push_back(pop[i].x);
+      const LazyValue parent = pop[best].as_parent(pop[best]);
+      const auto vals = evaluate_all(xs, std::vector<LazyValue>(xs.size(), parent));
+      for (std::size_t i = b; i < e; ++i) {
+        const LazyValue& v = vals[i - b];
+        if (v.beats) {
+          pop[i].f = v.value;
+          pop[i].aux = v.aux;
+        }
+      }
+      for (std::size_t i = b; i < e; ++i)
+        if (pop[i].f < pop[best].f) best = i;
+    }
     result.evaluations += static_cast<int>(pop.size());
   }
 
@@ -113,7 +135,8 @@ LshadeResult lshade_minimize(const LazyObjective& objective, const std::vector<P
         2, static_cast<std::size_t>(std::lround(opt.p_best * static_cast<double>(np))));
 
     std::vector<std::vector<double>> trials(np);
-    std::vector<double> cr(np), f(np), thresholds(np);
+    std::vector<double> cr(np), f(np);
+    std::vector<LazyValue> parents(np);
     for (std::size_t i = 0; i < np; ++i) {
       const std::size_t r = pick(rng, H);
       cr[i] = cr_terminal[r] ? 0.0 : std::clamp(m_cr[r] + 0.1 * standard_normal(rng), 0.0, 1.0);
@@ -143,24 +166,26 @@ LshadeResult lshade_minimize(const LazyObjective& objective, const std::vector<P
         if (v > box[j].upper) v = 0.5 * (box[j].upper + pop[i].x[j]);
         trials[i][j] = v;
       }
-      thresholds[i] = pop[i].f;
+      parents[i] = pop[i].as_parent(pop[order.front()]);
     }
 
-    const auto vals = evaluate_all(trials, thresholds);
+    const auto vals = evaluate_all(trials, parents);
     result.evaluations += static_cast<int>(np);
 
     std::vector<double> s_cr, s_f, s_w;
     for (std::size_t i = 0; i < np; ++i) {
-      if (!vals[i].beats || !(vals[i].value <= pop[i].f)) continue;
-      if (vals[i].value < pop[i].f) {
+      const double parent_value = parents[i].value;
+      if (!vals[i].beats || !(vals[i].value <= parent_value)) continue;
+      if (vals[i].value < parent_value) {
         archive.push_back(pop[i].x);
         s_cr.push_back(cr[i]);
         s_f.push_back(f[i]);
-        const double gain = std::isfinite(pop[i].f) ? pop[i].f - vals[i].value : 1.0;
+        const double gain = std::isfinite(parent_value) ? parent_value - vals[i].value : 1.0;
         s_w.push_back(gain);
       }
       pop[i].x = trials[i];
       pop[i].f = vals[i].value;
+      if (std::isfinite(vals[i].aux)) pop[i].aux = vals[i].aux;
     }
     if (!s_f.empty()) {
       const double total = std::accumulate(s_w.begin(), s_w.end(), 0.0);
@@ -199,6 +224,92 @@ LshadeResult lshade_minimize(const LazyObjective& objective, const std::vector<P
   const std::size_t b = best_index();
   result.best_x = pop[b].x;
   result.best_value = pop[b].f;
+  result.best_aux = pop[b].aux;
+  return result;
+}
+
+LshadeResult compass_polish(const LazyObjective& objective, const std::vector<ParameterSpec>& box,
+                            const LshadeResult& start, const PolishOptions& opt,
+                            const std::vector<PolishCoordinates>& coordinates) {
+  LshadeResult result = start;
+  result.evaluations = 0;
+  result.generations = 0;
+  const std::size_t D = box.size();
+  if (D == 0 || !std::isfinite(start.best_value)) return result;
+  const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
+  std::vector<PolishCoordinates> systems = coordinates;
+  if (systems.empty()) {
+    // The search coordinates, steps relative to the box widths.
+    PolishCoordinates c;
+    c.to_linear = [&box, D](const std::vector<double>& theta, std::vector<double>& y,
+                            std::vector<double>& scale) {
+      y = theta;
+      scale.resize(D);
+      for (std::size_t j = 0; j < D; ++j) scale[j] = box[j].upper - box[j].lower;
+    };
+    c.to_theta = [](const std::vector<double>& y, std::vector<double>& theta) {
+      theta = y;
+      return true;
+    };
+    systems.push_back(c);
+  }
+  double h = opt.initial_step;
+  std::vector<double> move;  // last successful step (search coordinates)
+  for (int it = 0; it < opt.max_iterations; ++it) {
+    // Neighbours along the coordinates of every system and, after a successful step, the point
+    // one more such step ahead (Hooke-Jeeves pattern move), clamped into the box; evaluated in
+    // parallel.
+    std::vector<std::vector<double>> xs;
+    auto add = [&](std::vector<double> theta) {
+      for (std::size_t j = 0; j < D; ++j)
+        theta[j] = std::clamp(theta[j], box[j].lower, box[j].upper);
+      if (theta == result.best_x) return;
+      for (const auto& x : xs)
+        if (x == theta) return;
+      xs.push_back(std::move(theta));
+    };
+    if (!move.empty()) {
+      std::vector<double> theta = result.best_x;
+      for (std::size_t j = 0; j < D; ++j) theta[j] += move[j];
+      add(std::move(theta));
+    }
+    for (const auto& c : systems) {
+      std::vector<double> y, scale, theta;
+      c.to_linear(result.best_x, y, scale);
+      for (std::size_t j = 0; j < y.size(); ++j)
+        for (double sign : {1.0, -1.0}) {
+          std::vector<double> yy = y;
+          yy[j] += sign * h * scale[j];
+          if (c.to_theta(yy, theta)) add(theta);
+        }
+    }
+    const LazyValue parent{result.best_value, true, result.best_aux};
+    std::vector<LazyValue> vals(xs.size());
+    const long n = static_cast<long>(xs.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+    for (long i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      vals[k] = objective(xs[k], parent);
+    }
+    result.evaluations += static_cast<int>(xs.size());
+    ++result.generations;
+    std::size_t best = xs.size();
+    for (std::size_t k = 0; k < xs.size(); ++k)
+      if (vals[k].beats && vals[k].value < result.best_value &&
+          (best == xs.size() || vals[k].value < vals[best].value))
+        best = k;
+    if (best < xs.size()) {
+      move.resize(D);
+      for (std::size_t j = 0; j < D; ++j) move[j] = xs[best][j] - result.best_x[j];
+      result.best_x = xs[best];
+      result.best_value = vals[best].value;
+      if (std::isfinite(vals[best].aux)) result.best_aux = vals[best].aux;
+      continue;
+    }
+    move.clear();
+    h *= 0.5;
+    if (h < opt.min_step) break;
+  }
   return result;
 }
 

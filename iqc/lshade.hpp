@@ -8,8 +8,9 @@
 // independently, and selection, archive and memory updates run in index order afterwards.
 //
 // Lazy objective: a trial only needs to be compared with its parent, so the objective is asked
-// whether it beats a threshold (the parent's value) and only then for its value. For a
-// bisection-based objective a losing trial costs one feasibility test instead of a bisection.
+// whether it beats the parent's value and only then for its value. For a bisection-based
+// objective a losing trial costs one feasibility test instead of a bisection. The parent's
+// auxiliary number (for the IQC analysis: the slope of its margin model) travels with it.
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -29,20 +30,26 @@ struct LshadeOptions {
   double stop_relative_spread = 1e-3;  // stop when (worst - best) <= this * best (0: never)
   std::uint64_t seed = 1;
   int threads = 0;  // 0: OpenMP default
+  // Initial members after the first are evaluated in batches of this size against the best
+  // value so far (a fixed size, so the result does not depend on the thread count).
+  int init_batch = 8;
 };
 
-// Result of evaluating x against a threshold: if value <= threshold it is the objective value,
-// otherwise `beats` is false and the value is only known to exceed the threshold.
+// Result of evaluating x against a parent: if `beats`, value is the objective value (below the
+// parent's); otherwise the value is only known not to beat the parent. A parent with an infinite
+// value asks for a full evaluation.
 struct LazyValue {
   double value = std::numeric_limits<double>::infinity();
   bool beats = false;
+  double aux = std::numeric_limits<double>::quiet_NaN();
 };
 
-using LazyObjective = std::function<LazyValue(const std::vector<double>& x, double threshold)>;
+using LazyObjective = std::function<LazyValue(const std::vector<double>& x, const LazyValue& parent)>;
 
 struct LshadeResult {
   std::vector<double> best_x;
   double best_value = std::numeric_limits<double>::infinity();
+  double best_aux = std::numeric_limits<double>::quiet_NaN();
   int generations = 0;
   int evaluations = 0;
 };
@@ -50,5 +57,31 @@ struct LshadeResult {
 LshadeResult lshade_minimize(const LazyObjective& objective, const std::vector<ParameterSpec>& box,
                              const LshadeOptions& options,
                              const std::vector<std::vector<double>>& initial_guesses = {});
+
+// Local refinement after the global search: compass (coordinate pattern) search from the best
+// point. The neighbours are y +- h scale_k e_k in each of the given coordinate systems y(theta)
+// (default: the search coordinates, scale = box width) and, after a success, one Hooke-Jeeves
+// pattern move; h starts at initial_step and is halved whenever no neighbour beats the current
+// point, until it is below min_step. The neighbours of an iteration are evaluated in parallel
+// with the lazy objective against the current point, and the best winner (lowest index on ties)
+// moves it, so the result does not depend on the thread count.
+struct PolishOptions {
+  double initial_step = 0.1;
+  double min_step = 1e-3;
+  int max_iterations = 60;
+  int threads = 0;
+};
+
+struct PolishCoordinates {
+  std::function<void(const std::vector<double>& theta, std::vector<double>& y,
+                     std::vector<double>& scale)>
+      to_linear;
+  // false: y is outside the set of valid multipliers.
+  std::function<bool(const std::vector<double>& y, std::vector<double>& theta)> to_theta;
+};
+
+LshadeResult compass_polish(const LazyObjective& objective, const std::vector<ParameterSpec>& box,
+                            const LshadeResult& start, const PolishOptions& options,
+                            const std::vector<PolishCoordinates>& coordinates = {});
 
 }  // namespace hale::iqc

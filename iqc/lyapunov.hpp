@@ -1,10 +1,13 @@
 #pragma once
 // Bartels-Stewart solution of the Lyapunov-type equation (K + s I)' E + E (K + s I) = C for one
 // fixed K and any shift s: the real Schur form K = U T U' (LAPACK dgees) is computed once, then
-// each solve costs two similarity transforms and one quasi-triangular Sylvester solve (LAPACK
-// dtrsyl). This is the exact Newton solve of a Riccati or Lyapunov differential equation, whose
-// Jacobian is E -> K'E + EK.
+// each solve costs two similarity transforms and one quasi-triangular solve by 1x1 and 2x2 blocks
+// (here rather than LAPACK dtrsyl, whose reference build spent most of its time in scaling and
+// safeguards for these small blocks). This is the exact Newton solve of a Riccati or Lyapunov
+// differential equation, whose Jacobian is E -> K'E + EK.
 #include <Eigen/Core>
+
+#include <vector>
 
 namespace hale::iqc {
 
@@ -16,8 +19,9 @@ class LyapunovSolver {
   bool solve(double shift, const Eigen::MatrixXd& C, Eigen::MatrixXd& E);
 
  private:
-  Eigen::MatrixXd U_, T_, shifted_, work_;
+  Eigen::MatrixXd U_, T_, work_, rhs_, X_;
   Eigen::VectorXd lapack_work_;
+  std::vector<int> block_start_;  // first index of each diagonal block of T, then n
 };
 
 }  // namespace hale::iqc

@@ -4,12 +4,14 @@
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
+#include <sundials/sundials_linearsolver.h>
 #include <sunlinsol/sunlinsol_spgmr.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <cmath>
 #include <memory>
 
+#include "iqc/fast_nvector.hpp"
 #include "iqc/lyapunov.hpp"
 
 namespace hale::iqc {
@@ -116,6 +118,88 @@ int psolve_fn(sunrealtype /*t*/, N_Vector /*y*/, N_Vector /*fy*/, N_Vector r, N_
 
 void silent_error_handler(int, const char*, const char*, char*, void*) {}
 
+// Modified Newton with the exact Lyapunov solve: a SUNLinearSolver of the iterative type whose
+// "iteration" is one application of the preconditioner, which is the exact Newton matrix
+// I - gamma J(K) for the Jacobian factor K of the last setup and the current gamma (the shift is
+// applied in the Bartels-Stewart solve, so a change of gamma needs no refactorisation and no
+// correction). CVODE treats it like a direct solver with a stale Jacobian: when Newton
+// converges slowly it asks for a new setup. GMRES around the same preconditioner needs an extra
+// preconditioner solve, a Jacobian product and the orthogonalisation per linear solve.
+struct NewtonLyapunovContent {
+  void* p_data = nullptr;
+  SUNPSetupFn p_setup = nullptr;
+  SUNPSolveFn p_solve = nullptr;
+  int last_flag = 0;
+};
+
+NewtonLyapunovContent* content_of(SUNLinearSolver s) {
+  return static_cast<NewtonLyapunovContent*>(s->content);
+}
+
+SUNLinearSolver_Type nl_gettype(SUNLinearSolver) { return SUNLINEARSOLVER_ITERATIVE; }
+SUNLinearSolver_ID nl_getid(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
+int nl_setatimes(SUNLinearSolver, void*, SUNATimesFn) { return SUNLS_SUCCESS; }
+int nl_setpreconditioner(SUNLinearSolver s, void* p_data, SUNPSetupFn setup, SUNPSolveFn solve) {
+  content_of(s)->p_data = p_data;
+  content_of(s)->p_setup = setup;
+  content_of(s)->p_solve = solve;
+  return SUNLS_SUCCESS;
+}
+int nl_setscalingvectors(SUNLinearSolver, N_Vector, N_Vector) { return SUNLS_SUCCESS; }
+int nl_setzeroguess(SUNLinearSolver, sunbooleantype) { return SUNLS_SUCCESS; }
+int nl_initialize(SUNLinearSolver) { return SUNLS_SUCCESS; }
+int nl_setup(SUNLinearSolver s, SUNMatrix) {
+  auto* c = content_of(s);
+  if (c->p_setup == nullptr) return c->last_flag = SUNLS_SUCCESS;
+  const int flag = c->p_setup(c->p_data);
+  c->last_flag = flag == 0 ? SUNLS_SUCCESS : (flag > 0 ? SUNLS_PSET_FAIL_REC : SUNLS_PSET_FAIL_UNREC);
+  return c->last_flag;
+}
+int nl_solve(SUNLinearSolver s, SUNMatrix, N_Vector x, N_Vector b, sunrealtype tol) {
+  auto* c = content_of(s);
+  if (c->p_solve == nullptr) return c->last_flag = SUNLS_PSOLVE_NULL;
+  const int flag = c->p_solve(c->p_data, b, x, tol, SUN_PREC_LEFT);
+  c->last_flag =
+      flag == 0 ? SUNLS_SUCCESS : (flag > 0 ? SUNLS_PSOLVE_FAIL_REC : SUNLS_PSOLVE_FAIL_UNREC);
+  return c->last_flag;
+}
+int nl_numiters(SUNLinearSolver) { return 1; }
+sunrealtype nl_resnorm(SUNLinearSolver) { return 0.0; }
+sunindextype nl_lastflag(SUNLinearSolver s) { return content_of(s)->last_flag; }
+int nl_space(SUNLinearSolver, long* lenrw, long* leniw) {
+  *lenrw = 0;
+  *leniw = 0;
+  return SUNLS_SUCCESS;
+}
+int nl_free(SUNLinearSolver s) {
+  if (s == nullptr) return SUNLS_SUCCESS;
+  delete content_of(s);
+  s->content = nullptr;
+  SUNLinSolFreeEmpty(s);
+  return SUNLS_SUCCESS;
+}
+
+SUNLinearSolver newton_lyapunov_solver(SUNContext ctx) {
+  SUNLinearSolver s = SUNLinSolNewEmpty(ctx);
+  if (s == nullptr) return nullptr;
+  s->content = new NewtonLyapunovContent();
+  s->ops->gettype = nl_gettype;
+  s->ops->getid = nl_getid;
+  s->ops->setatimes = nl_setatimes;
+  s->ops->setpreconditioner = nl_setpreconditioner;
+  s->ops->setscalingvectors = nl_setscalingvectors;
+  s->ops->setzeroguess = nl_setzeroguess;
+  s->ops->initialize = nl_initialize;
+  s->ops->setup = nl_setup;
+  s->ops->solve = nl_solve;
+  s->ops->numiters = nl_numiters;
+  s->ops->resnorm = nl_resnorm;
+  s->ops->lastflag = nl_lastflag;
+  s->ops->space = nl_space;
+  s->ops->free = nl_free;
+  return s;
+}
+
 }  // namespace
 
 MatrixOdeResult integrate_matrix_ode(MatrixOde& ode, double t_start, double t_end,
@@ -131,6 +215,7 @@ MatrixOdeResult integrate_matrix_ode(MatrixOde& ode, double t_start, double t_en
 
   Context ctx;
   std::unique_ptr<_generic_N_Vector, VectorFree> y(N_VNew_Serial(n2, ctx.ctx));
+  use_fast_serial_ops(y.get());  // before CVodeInit, which clones its vectors from y
   as_matrix(y.get(), w.n) = P;
   std::unique_ptr<void, CvodeFree> mem(CVodeCreate(CV_BDF, ctx.ctx));
   CVodeSetErrHandlerFn(mem.get(), silent_error_handler, nullptr);
@@ -143,7 +228,11 @@ MatrixOdeResult integrate_matrix_ode(MatrixOde& ode, double t_start, double t_en
 
   std::unique_ptr<_generic_SUNLinearSolver, LinSolFree> ls;
   std::unique_ptr<_generic_SUNMatrix, MatFree> jac;
-  if (options.linear_solver == LinearSolverKind::kKrylovLyapunov) {
+  if (options.linear_solver == LinearSolverKind::kNewtonLyapunov) {
+    ls.reset(newton_lyapunov_solver(ctx.ctx));
+    CVodeSetLinearSolver(mem.get(), ls.get(), nullptr);
+    CVodeSetPreconditioner(mem.get(), psetup_fn, psolve_fn);
+  } else if (options.linear_solver == LinearSolverKind::kKrylovLyapunov) {
     ls.reset(SUNLinSol_SPGMR(y.get(), SUN_PREC_LEFT, 10, ctx.ctx));
     CVodeSetLinearSolver(mem.get(), ls.get(), nullptr);
     CVodeSetPreconditioner(mem.get(), psetup_fn, psolve_fn);

@@ -12,7 +12,7 @@
 
 namespace hale::iqc {
 
-enum class LinearSolverKind { kKrylovLyapunov, kDense };
+enum class LinearSolverKind { kNewtonLyapunov, kKrylovLyapunov, kDense };
 
 struct MatrixOdeOptions {
   double rel_tol = 1e-7;
@@ -21,7 +21,7 @@ struct MatrixOdeOptions {
   // BDF order limit. Measured on the 20-state example (docs/iqc.md): the step count is set by
   // accuracy, not stability, and order 5 needs the fewest steps.
   int max_order = 5;
-  LinearSolverKind linear_solver = LinearSolverKind::kKrylovLyapunov;
+  LinearSolverKind linear_solver = LinearSolverKind::kNewtonLyapunov;
 };
 
 // The right-hand side and Jacobian factor. Each returns an empty string on success, or the

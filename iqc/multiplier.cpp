@@ -1,5 +1,9 @@
 #include "iqc/multiplier.hpp"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
 #include <cmath>
 
 #include "common/error.hpp"
@@ -82,6 +86,59 @@ Eigen::MatrixXd pd_matrix(const double* theta, int dim, const PdParameterisation
   return s.asDiagonal() * C * s.asDiagonal();
 }
 
+// Coordinates in which X is linear: its upper triangle (row by row), each with the step scale
+// max_k X_kk (steps relative to the size of X, so that a small diagonal entry can grow as fast as
+// a large one).
+void pd_linear(const double* theta, int dim, const PdParameterisation& pd, std::vector<double>& y,
+               std::vector<double>& scale) {
+  const Eigen::MatrixXd X = pd_matrix(theta, dim, pd);
+  const double size = X.diagonal().maxCoeff();
+  for (int i = 0; i < dim; ++i)
+    for (int j = i; j < dim; ++j) {
+      y.push_back(X(i, j));
+      scale.push_back(size);
+    }
+}
+
+// The inverse of pd_linear, clamped to the box (a correlation matrix that is not positive
+// definite is first projected onto the positive definite ones); false if a diagonal entry of X is
+// not positive.
+bool pd_theta_from_linear(const double* y, int dim, const PdParameterisation& pd, double* theta) {
+  Eigen::MatrixXd X(dim, dim);
+  int k = 0;
+  for (int i = 0; i < dim; ++i)
+    for (int j = i; j < dim; ++j) X(i, j) = X(j, i) = y[k++];
+  Eigen::VectorXd s(dim);
+  for (int i = 0; i < dim; ++i) {
+    if (!(X(i, i) > 0.0)) return false;
+    s(i) = std::sqrt(X(i, i));
+  }
+  Eigen::MatrixXd C = s.cwiseInverse().asDiagonal() * X * s.cwiseInverse().asDiagonal();
+  Eigen::LLT<Eigen::MatrixXd> llt(C);
+  if (llt.info() != Eigen::Success) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(C);
+    const Eigen::VectorXd ev = eig.eigenvalues().cwiseMax(1e-6);
+    C = eig.eigenvectors() * ev.asDiagonal() * eig.eigenvectors().transpose();
+    const Eigen::VectorXd d = C.diagonal().cwiseSqrt().cwiseInverse();
+    C = d.asDiagonal() * C * d.asDiagonal();
+    llt.compute(C);
+    if (llt.info() != Eigen::Success) return false;
+  }
+  const Eigen::MatrixXd L = llt.matrixL();
+  for (int i = 0; i < dim; ++i)
+    theta[i] = std::clamp(std::log10(s(i) / pd.reference), pd.log10_lower, pd.log10_upper);
+  k = dim;
+  for (int i = 1; i < dim; ++i) {
+    double remaining = 1.0;
+    for (int j = 0; j < i; ++j) {
+      const double z = remaining > 0.0 ? L(i, j) / std::sqrt(remaining) : 0.0;
+      theta[k++] = std::clamp(z, -pd.max_correlation, pd.max_correlation);
+      remaining -= L(i, j) * L(i, j);
+    }
+  }
+  return true;
+}
+
 std::string basis_name(BasisKind k) { return k == BasisKind::kAllPass ? "all_pass" : "low_pass"; }
 
 // Psi = diag(b psi (x) I_nv, psi (x) I_nw) shared by the dynamic and static-real classes.
@@ -110,6 +167,13 @@ class DynamicLtiBlock final : public IqcBlock {
   Eigen::MatrixXd matrix(const double* theta) const override {
     const Eigen::MatrixXd X = pd_matrix(theta, nu_ + 1, pd_);
     return block_diagonal(kron_identity(X, nv_), kron_identity(Eigen::MatrixXd(-X), nw_));
+  }
+  void linear_coordinates(const double* theta, std::vector<double>& y,
+                          std::vector<double>& scale) const override {
+    pd_linear(theta, nu_ + 1, pd_, y, scale);
+  }
+  bool theta_from_linear(const double* y, double* theta) const override {
+    return pd_theta_from_linear(y, nu_ + 1, pd_, theta);
   }
   bool has_bound() const override { return true; }
   double bound() const override { return b_; }
@@ -166,6 +230,29 @@ class StaticRealBlock final : public IqcBlock {
         G(j, i) = -G(i, j);
       }
     return G;
+  }
+  void linear_coordinates(const double* theta, std::vector<double>& y,
+                          std::vector<double>& scale) const override {
+    const int dim = nu_ + 1;
+    pd_linear(theta, dim, pd_, y, scale);
+    const Eigen::MatrixXd X = pd_matrix(theta, dim, pd_);
+    const Eigen::MatrixXd G = skew(theta, X);
+    for (int i = 1; i < dim; ++i)
+      for (int j = 0; j < i; ++j) {
+        y.push_back(G(i, j));
+        scale.push_back(X.diagonal().maxCoeff());
+      }
+  }
+  bool theta_from_linear(const double* y, double* theta) const override {
+    const int dim = nu_ + 1;
+    if (!pd_theta_from_linear(y, dim, pd_, theta)) return false;
+    const Eigen::MatrixXd X = pd_matrix(theta, dim, pd_);
+    int k = dim + dim * (dim - 1) / 2;
+    int yk = dim * (dim + 1) / 2;
+    for (int i = 1; i < dim; ++i)
+      for (int j = 0; j < i; ++j)
+        theta[k++] = std::clamp(y[yk++] / std::sqrt(X(i, i) * X(j, j)), -g_max_, g_max_);
+    return true;
   }
   Eigen::MatrixXd matrix(const double* theta) const override {
     const Eigen::MatrixXd X = pd_matrix(theta, nu_ + 1, pd_);
@@ -226,6 +313,21 @@ class SectorBlock final : public IqcBlock {
     Eigen::VectorXd l(n_);
     for (int i = 0; i < n_; ++i) l(i) = pd_.reference * std::pow(10.0, theta[i]);
     return l;
+  }
+  void linear_coordinates(const double* theta, std::vector<double>& y,
+                          std::vector<double>& scale) const override {
+    const Eigen::VectorXd l = lambdas(theta);
+    for (int i = 0; i < n_; ++i) {
+      y.push_back(l(i));
+      scale.push_back(l.maxCoeff());
+    }
+  }
+  bool theta_from_linear(const double* y, double* theta) const override {
+    for (int i = 0; i < n_; ++i) {
+      if (!(y[i] > 0.0)) return false;
+      theta[i] = std::clamp(std::log10(y[i] / pd_.reference), pd_.log10_lower, pd_.log10_upper);
+    }
+    return true;
   }
   Eigen::MatrixXd matrix(const double* theta) const override {
     const Eigen::MatrixXd L = lambdas(theta).asDiagonal();
@@ -390,6 +492,28 @@ Eigen::MatrixXd IqcMultiplier::matrix(const std::vector<double>& theta) const {
     offset += b->parameters().size();
   }
   return M;
+}
+
+void IqcMultiplier::linear_coordinates(const std::vector<double>& theta, std::vector<double>& y,
+                                       std::vector<double>& scale) const {
+  y.clear();
+  scale.clear();
+  std::size_t offset = 0;
+  for (const auto& b : blocks_) {
+    b->linear_coordinates(theta.data() + offset, y, scale);
+    offset += b->parameters().size();
+  }
+}
+
+bool IqcMultiplier::theta_from_linear(const std::vector<double>& y,
+                                      std::vector<double>& theta) const {
+  theta.assign(static_cast<std::size_t>(num_parameters()), 0.0);
+  std::size_t offset = 0;
+  for (const auto& b : blocks_) {
+    if (!b->theta_from_linear(y.data() + offset, theta.data() + offset)) return false;
+    offset += b->parameters().size();
+  }
+  return true;
 }
 
 nlohmann::json IqcMultiplier::describe(const std::vector<double>& theta) const {

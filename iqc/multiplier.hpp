@@ -48,6 +48,23 @@ class IqcBlock {
   [[nodiscard]] virtual std::vector<ParameterSpec> parameters() const = 0;
   // M for decision variables in search coordinates (size parameters().size()).
   [[nodiscard]] virtual Eigen::MatrixXd matrix(const double* theta) const = 0;
+  // Coordinates in which M is linear (the entries of X, G, lambda; as many as parameters()),
+  // appended to y with a typical step size each; theta_from_linear inverts them into the search
+  // box (clamped) and returns false if they leave the set (X not positive definite). On these
+  // coordinates the smallest feasible gamma is quasi-convex (for a fixed gamma the condition of
+  // Theorem 1 is an LMI in P and M), which the search coordinates do not preserve. The default
+  // is the search coordinates themselves.
+  virtual void linear_coordinates(const double* theta, std::vector<double>& y,
+                                  std::vector<double>& scale) const {
+    for (std::size_t i = 0; i < parameters().size(); ++i) {
+      y.push_back(theta[i]);
+      scale.push_back(1.0);
+    }
+  }
+  virtual bool theta_from_linear(const double* y, double* theta) const {
+    for (std::size_t i = 0; i < parameters().size(); ++i) theta[i] = y[i];
+    return true;
+  }
   // The norm bound b, where the class has one (sweeps change it).
   [[nodiscard]] virtual bool has_bound() const { return false; }
   // Whether Delta = 0 satisfies the IQC (then the nominal gain is a lower bound of the bound).
@@ -109,6 +126,10 @@ class IqcMultiplier {
   [[nodiscard]] StateSpaceSample filter() const;
   [[nodiscard]] Eigen::MatrixXd matrix(const std::vector<double>& theta) const;
   [[nodiscard]] nlohmann::json describe(const std::vector<double>& theta) const;
+  // The blocks' linear coordinates, concatenated (see IqcBlock::linear_coordinates).
+  void linear_coordinates(const std::vector<double>& theta, std::vector<double>& y,
+                          std::vector<double>& scale) const;
+  bool theta_from_linear(const std::vector<double>& y, std::vector<double>& theta) const;
   [[nodiscard]] const std::vector<std::unique_ptr<IqcBlock>>& blocks() const { return blocks_; }
   [[nodiscard]] bool contains_zero() const;
   // Sets the bound b of every block that has one; returns how many blocks changed.

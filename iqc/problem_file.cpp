@@ -166,10 +166,11 @@ LoadedProblem load_problem(const std::string& path, const Overrides& overrides) 
     s.rde.abs_tol_ratio = r.number_in("abs_tol_ratio", 1e-16, 1e-2, s.rde.abs_tol_ratio);
     s.rde.escape_ratio = r.number_in("escape_ratio", 1e2, 1e15, s.rde.escape_ratio);
     s.rde.ode.max_steps = r.integer("max_steps", static_cast<int>(s.rde.ode.max_steps));
-    s.rde.ode.linear_solver =
-        r.choice("linear_solver", {"krylov_lyapunov", "dense"}, "krylov_lyapunov") == "dense"
-            ? LinearSolverKind::kDense
-            : LinearSolverKind::kKrylovLyapunov;
+    const std::string solver = r.choice(
+        "linear_solver", {"newton_lyapunov", "krylov_lyapunov", "dense"}, "newton_lyapunov");
+    s.rde.ode.linear_solver = solver == "dense"             ? LinearSolverKind::kDense
+                              : solver == "krylov_lyapunov" ? LinearSolverKind::kKrylovLyapunov
+                                                            : LinearSolverKind::kNewtonLyapunov;
   }
   s.gramian.rel_tol = s.rde.ode.rel_tol;
   if (top.has("bisection")) {

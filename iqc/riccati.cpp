@@ -1,6 +1,7 @@
 #include "iqc/riccati.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
@@ -50,7 +51,9 @@ class RiccatiOde final : public MatrixOde {
 
   // Evaluates the P-independent terms at t; returns false if R is not negative definite.
   bool prepare(double t) {
-    if (H_.is_lti() && prepared_) return prepared_ok_;
+    // CVODE evaluates the right-hand side several times at one t (Newton iterations).
+    if (prepared_ && (H_.is_lti() || t == prepared_t_)) return prepared_ok_;
+    prepared_t_ = t;
     H_.at(t, s_);
     const auto Cc = s_.C.topRows(nc_);
     const auto Dc = s_.D.topRows(nc_);
@@ -110,6 +113,7 @@ class RiccatiOde final : public MatrixOde {
   Eigen::LLT<Eigen::MatrixXd> llt_;
   bool prepared_ = false;
   bool prepared_ok_ = false;
+  double prepared_t_ = 0.0;
 };
 
 }  // namespace
@@ -180,10 +184,16 @@ RdeResult solve_rde(const LtvSystem& H, const ExtendedSizes& sizes, const Eigen:
   result.time_s = r.t;
   result.P_t0 = P;
   switch (r.outcome) {
-    case MatrixOdeOutcome::kReachedEnd:
+    case MatrixOdeOutcome::kReachedEnd: {
       result.status = RdeStatus::kFeasible;
       result.time_s = t0;
+      const Eigen::MatrixXd S = 0.5 * (P + P.transpose());
+      const double top = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(S, Eigen::EigenvaluesOnly)
+                             .eigenvalues()
+                             .maxCoeff();
+      if (top > 0.0 && std::isfinite(top)) result.margin = 1.0 / top;
       break;
+    }
     case MatrixOdeOutcome::kStoppedByObserver:
       result.status = RdeStatus::kFiniteEscape;
       result.reason = at_time("finite escape of the Riccati solution", r.t);

@@ -15,6 +15,7 @@
 // which is Eqs. (7)-(10) expanded.
 #include <Eigen/Core>
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -64,6 +65,10 @@ struct RdeResult {
   std::string reason;
   MatrixOdeStats stats;
   Eigen::MatrixXd P_t0;  // P at t0 (feasible) or at the last time reached
+  // Distance to the conjugate point, 1 / lambda_max(P(t0)) when feasible and P(t0) has a
+  // positive eigenvalue (NaN otherwise): it vanishes like (gamma - gamma*) near the smallest
+  // feasible gamma (see bisection.hpp).
+  double margin = std::numeric_limits<double>::quiet_NaN();
   RdeTrajectory trajectory;
   [[nodiscard]] bool feasible() const { return status == RdeStatus::kFeasible; }
 };
