@@ -57,7 +57,8 @@ int run_iqc(const std::vector<std::string>& args) {
   desc.add_options()("problem", po::value(&problem_file), "problem file (YAML)")(
       "bound", po::value(&bound), "uncertainty bound b (overrides the problem file)")(
       "sweep-bound", po::value(&sweep_bound), "sweep b over START:STEP:STOP")(
-      "sweep-horizon", po::value(&sweep_horizon), "sweep the final time T over START:STEP:STOP")(
+      "sweep-horizon", po::value(&sweep_horizon),
+      "sweep the horizon length T - t0 over START:STEP:STOP")(
       "worst-case-out", po::value(&worst_out), "write the worst-case disturbance (CSV)")(
       "threads", po::value(&threads), "OpenMP threads for the optimiser population")(
       "set", po::value(&sets)->composing(), "override a problem value: key.path=value")(
@@ -112,32 +113,53 @@ int run_iqc(const std::vector<std::string>& args) {
   const std::vector<double> values = over_bound
                                          ? hale::iqc::parse_range(sweep_bound, "--sweep-bound")
                                          : hale::iqc::parse_range(sweep_horizon, "--sweep-horizon");
-  nlohmann::json records = nlohmann::json::array();
-  double largest_feasible = -1.0;
+  // Horizon sweeps give the length T - t0 of the horizon (the time after its start, e.g. after
+  // release for the takeoff problem).
+  std::vector<AnalysisProblem> problems;
   for (double v : values) {
     AnalysisProblem p = base;
     if (over_bound) {
       if (v < 0.0) throw hale::InputError("--sweep-bound", "", sweep_bound, "bounds >= 0");
       p.uncertainty.set_bound(v);
     } else {
-      p.horizon.tf_s = v;
+      if (!(v > 0.0))
+        throw hale::InputError("--sweep-horizon", "", sweep_horizon, "horizon lengths > 0");
+      p.horizon.tf_s = base.horizon.t0_s + v;
       hale::iqc::validate_horizon(p, "--sweep-horizon");
     }
-    std::cerr << (over_bound ? "b = " : "T = ") << v << " ...\n";
-    const AnalysisResult r = hale::iqc::analyse(p);
-    nlohmann::json j = hale::iqc::to_json(r, p);
-    j[over_bound ? "uncertainty_bound" : "final_time_s"] = v;
+    problems.push_back(std::move(p));
+  }
+  std::vector<double> final_times;
+  for (const auto& p : problems) final_times.push_back(p.horizon.tf_s);
+  std::cerr << (over_bound ? "sweep over b: " : "sweep over the horizon: ") << values.size()
+            << " analyses ...\n";
+  const std::vector<AnalysisResult> results = over_bound
+                                                  ? hale::iqc::sweep_bound(base, values)
+                                                  : hale::iqc::sweep_final_time(base, final_times);
+  nlohmann::json records = nlohmann::json::array();
+  double largest_feasible = -1.0;
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    const double v = values[k];
+    const AnalysisResult& r = results[k];
+    nlohmann::json j = hale::iqc::to_json(r, problems[k]);
+    if (over_bound) {
+      j["uncertainty_bound"] = v;
+    } else {
+      j["final_time_s"] = problems[k].horizon.tf_s;
+      j["horizon_length_s"] = v;
+    }
     records.push_back(j);
     if (r.feasible) largest_feasible = std::max(largest_feasible, v);
     if (!json)
-      print_summary(r, p, std::string(over_bound ? "b = " : "T = ") + std::to_string(v) + ": ");
+      print_summary(r, problems[k],
+                    std::string(over_bound ? "b = " : "T - t0 = ") + std::to_string(v) + ": ");
   }
   if (json) {
     nlohmann::json out;
     out["problem"] = loaded.problem_file;
     out["sweep"] = over_bound ? "bound" : "horizon";
     out["records"] = records;
-    out[over_bound ? "largest_feasible_bound" : "largest_feasible_final_time_s"] =
+    out[over_bound ? "largest_feasible_bound" : "largest_feasible_horizon_length_s"] =
         largest_feasible >= 0.0 ? nlohmann::json(largest_feasible) : nlohmann::json(nullptr);
     std::cout << out.dump(2) << "\n";
   }

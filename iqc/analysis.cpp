@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -108,8 +109,12 @@ AnalysisResult analyse(const AnalysisProblem& p) {
     from.lower = lower;
     from.guess = guess;
     from.t0_s = p.horizon.t0_s;
-    if (std::isfinite(parent.value)) {
-      const double g = parent.value * (1.0 - member_tol);
+    if (parent.beats) {
+      // Beat the parent's value by the resolution; a parent without a feasible gamma (value
+      // infinite) is beaten by a multiplier feasible at the top of the search range.
+      const double g = std::isfinite(parent.value)
+                           ? parent.value * (1.0 - member_tol)
+                           : search.max_gamma_ratio * std::max(guess, lower);
       if (!(g > lower)) return v;  // cannot beat the parent: the nominal gain is a lower bound
       const RdeResult probe = test(g);
       member_solves += 1;
@@ -130,13 +135,25 @@ AnalysisResult analyse(const AnalysisProblem& p) {
   };
   const LazyObjective objective = make_objective(p.settings.bisection);
 
+  // The first member is the seed (a neighbouring analysis' optimum) if there is one, then the
+  // centre of the box.
   std::vector<double> best_theta = centre(box);
+  std::vector<std::vector<double>> initial;
+  for (auto seed : p.settings.seeds) {
+    if (seed.size() != box.size()) continue;
+    for (std::size_t j = 0; j < box.size(); ++j)
+      seed[j] = std::clamp(seed[j], box[j].lower, box[j].upper);
+    initial.push_back(seed);
+  }
+  if (std::find(initial.begin(), initial.end(), best_theta) == initial.end())
+    initial.push_back(best_theta);
   SearchStart final_start;
   final_start.lower = lower;
   final_start.guess = guess;
   final_start.t0_s = p.horizon.t0_s;
   if (!box.empty()) {
-    LshadeResult opt = lshade_minimize(objective, box, p.settings.optimizer, {best_theta});
+    LshadeResult opt = lshade_minimize(objective, box, p.settings.optimizer, initial);
+    out.optimizer_solves = member_solves.load();
     if (p.settings.polish) {
       // Compass search in the search coordinates (log scales: large relative changes) and in
       // the coordinates in which M is linear (where gamma* is quasi-convex), at a finer search
@@ -145,6 +162,43 @@ AnalysisResult analyse(const AnalysisProblem& p) {
       fine_members.rel_tol = p.settings.polish_rel_tol;
       PolishOptions po;
       po.threads = p.settings.optimizer.threads;
+      po.rel_tol = p.settings.polish_rel_tol;
+      // Started from a seed that L-SHADE did not improve (a neighbouring optimum): smaller steps.
+      if (!initial.empty() && !p.settings.seeds.empty() && opt.best_x == initial.front())
+        po.initial_step *= 0.25;
+      PolishObjective pobj;
+      pobj.probe = [&](const std::vector<double>& theta, double level) {
+        const RdeResult r = solve_rde(H, sz, p.uncertainty.matrix(theta), level, p.metric,
+                                      p.horizon, member_rde);
+        member_solves += 1;
+        PolishProbe pr;
+        pr.feasible = r.feasible();
+        pr.margin = r.margin;
+        pr.score = std::isfinite(r.margin) ? r.margin : 0.0;
+        return pr;
+      };
+      pobj.resolve = [&](const std::vector<double>& theta, double level, const PolishProbe& pr,
+                         const LazyValue& parent) {
+        SearchStart from;
+        from.lower = lower;
+        from.guess = guess;
+        from.t0_s = p.horizon.t0_s;
+        from.upper = level;
+        from.upper_margin = pr.margin;
+        from.slope_hint = parent.aux;
+        const Eigen::MatrixXd M = p.uncertainty.matrix(theta);
+        const BisectionResult r = search_gamma(
+            [&](double g) { return solve_rde(H, sz, M, g, p.metric, p.horizon, member_rde); },
+            from, fine_members);
+        member_solves += r.solves;
+        LazyValue v;
+        if (r.feasible) {
+          v.value = r.gamma;
+          v.beats = true;
+          v.aux = std::isfinite(r.margin_slope) ? r.margin_slope : parent.aux;
+        }
+        return v;
+      };
       PolishCoordinates search_coords;
       search_coords.to_linear = [&](const std::vector<double>& th, std::vector<double>& y,
                                     std::vector<double>& scale) {
@@ -164,12 +218,13 @@ AnalysisResult analyse(const AnalysisProblem& p) {
       linear_coords.to_theta = [&](const std::vector<double>& y, std::vector<double>& th) {
         return p.uncertainty.theta_from_linear(y, th);
       };
-      const LshadeResult pol = compass_polish(make_objective(fine_members), box, opt, po,
-                                              {search_coords, linear_coords});
+      const LshadeResult pol =
+          compass_polish(pobj, box, opt, po, {search_coords, linear_coords});
       opt.best_x = pol.best_x;
       opt.best_value = pol.best_value;
       opt.best_aux = pol.best_aux;
       out.polish_iterations = pol.generations;
+      out.polish_solves = member_solves.load() - out.optimizer_solves;
     }
     best_theta = opt.best_x;
     out.optimizer_generations = opt.generations;
@@ -212,6 +267,89 @@ AnalysisResult analyse(const AnalysisProblem& p) {
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
+}
+
+namespace {
+
+std::vector<std::size_t> sorted_order(const std::vector<double>& values) {
+  std::vector<std::size_t> order(values.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return values[a] < values[b]; });
+  return order;
+}
+
+// Analyses of `problems` in the given order, each seeded with the optimum of the last feasible
+// one before it.
+std::vector<AnalysisResult> warm_chain(const std::vector<AnalysisProblem>& problems,
+                                       const std::vector<std::size_t>& order) {
+  std::vector<AnalysisResult> out(problems.size());
+  const std::vector<double>* seed = nullptr;
+  for (std::size_t k : order) {
+    AnalysisProblem p = problems[k];
+    if (seed != nullptr) p.settings.seeds.insert(p.settings.seeds.begin(), *seed);
+    out[k] = analyse(p);
+    if (out[k].feasible) seed = &out[k].theta;
+  }
+  return out;
+}
+
+}  // namespace
+
+BisectionResult verify_multiplier(const AnalysisProblem& p, const std::vector<double>& theta,
+                                  double guess) {
+  const LtvSystem H = extended_system(p);
+  const Eigen::MatrixXd M = p.uncertainty.matrix(theta);
+  const ExtendedSizes sz = sizes_of(p);
+  SearchStart start;
+  long solves = 0;
+  start.lower = p.uncertainty.contains_zero() ? nominal_lower_bound(p, solves) : 0.0;
+  start.guess = guess;
+  start.growth = 1.01;
+  start.t0_s = p.horizon.t0_s;
+  BisectionOptions fine = p.settings.bisection;
+  fine.rel_tol = p.settings.final_rel_tol;
+  return search_gamma(
+      [&](double g) { return solve_rde(H, sz, M, g, p.metric, p.horizon, p.settings.rde); }, start,
+      fine);
+}
+
+std::vector<AnalysisResult> sweep_bound(const AnalysisProblem& base,
+                                        const std::vector<double>& bounds) {
+  std::vector<AnalysisProblem> problems(bounds.size(), base);
+  for (std::size_t k = 0; k < bounds.size(); ++k) problems[k].uncertainty.set_bound(bounds[k]);
+  const std::vector<std::size_t> order = sorted_order(bounds);
+  std::vector<AnalysisResult> out = warm_chain(problems, order);
+  // A multiplier for b covers every smaller b (the uncertainty sets are nested), so the bound
+  // of b_k is at most the bound of any larger b: where an analysis missed that, the multiplier of
+  // the next larger b is verified at b_k.
+  for (std::size_t i = order.size(); i-- > 1;) {
+    const std::size_t hi = order[i], k = order[i - 1];
+    if (!out[hi].feasible || (out[k].feasible && out[k].gamma <= out[hi].gamma)) continue;
+    const auto start = std::chrono::steady_clock::now();
+    const BisectionResult r = verify_multiplier(problems[k], out[hi].theta, out[hi].gamma);
+    AnalysisResult& a = out[k];
+    a.riccati_solves += r.solves;
+    a.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!r.feasible || (a.feasible && r.gamma >= a.gamma)) continue;
+    a.feasible = true;
+    a.reason.clear();
+    a.gamma = r.gamma;
+    a.gamma_lower = r.gamma_lower;
+    a.bound = r.gamma * problems[k].disturbance_norm;
+    a.theta = out[hi].theta;
+    a.multiplier = problems[k].uncertainty.describe(a.theta);
+    a.bisection_iterations = r.solves;
+  }
+  return out;
+}
+
+std::vector<AnalysisResult> sweep_final_time(const AnalysisProblem& base,
+                                             const std::vector<double>& final_times_s) {
+  std::vector<AnalysisProblem> problems(final_times_s.size(), base);
+  for (std::size_t k = 0; k < final_times_s.size(); ++k)
+    problems[k].horizon.tf_s = final_times_s[k];
+  return warm_chain(problems, sorted_order(final_times_s));
 }
 
 Signal worst_case_disturbance(const AnalysisProblem& p, const AnalysisResult& result) {
@@ -311,6 +449,9 @@ nlohmann::json to_json(const AnalysisResult& r, const AnalysisProblem& p) {
   j["bisection_iterations"] = r.bisection_iterations;
   j["optimizer_generations"] = r.optimizer_generations;
   j["optimizer_evaluations"] = r.optimizer_evaluations;
+  j["polish_iterations"] = r.polish_iterations;
+  j["optimizer_riccati_solves"] = r.optimizer_solves;
+  j["polish_riccati_solves"] = r.polish_solves;
   j["riccati_solves"] = r.riccati_solves;
   j["seconds"] = r.seconds;
   j["seconds_per_riccati_solve"] =

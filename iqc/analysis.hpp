@@ -21,6 +21,9 @@ struct AnalysisSettings {
   BisectionOptions bisection;    // for optimiser members (coarse)
   double final_rel_tol = 1e-5;   // refinement of the best multiplier
   LshadeOptions optimizer;
+  // Initial members of the population (search coordinates), e.g. the optimum of a neighbouring
+  // analysis in a sweep; the first is evaluated fully, the centre of the box follows them.
+  std::vector<std::vector<double>> seeds;
   bool polish = true;            // compass search from the optimiser's best point
   double polish_rel_tol = 1e-4;  // search resolution of the polish
   MatrixOdeOptions gramian;
@@ -53,6 +56,8 @@ struct AnalysisResult {
   int optimizer_generations = 0;
   int optimizer_evaluations = 0;
   int polish_iterations = 0;
+  long optimizer_solves = 0;  // Riccati solves of L-SHADE (members)
+  long polish_solves = 0;     // Riccati solves of the polish
   long riccati_solves = 0;
   MatrixOdeStats stats;
   double seconds = 0.0;
@@ -69,6 +74,21 @@ BisectionResult gain_for_multiplier(const AnalysisProblem& problem, const LtvSys
                                     const std::vector<double>& theta, double lower, double guess,
                                     const BisectionOptions& options, const RdeOptions& rde,
                                     double upper_known = 0.0);
+
+// The smallest gamma verified at the final tolerance for one multiplier, searched from `guess`
+// (upward in steps of 1 % if it is infeasible).
+BisectionResult verify_multiplier(const AnalysisProblem& problem, const std::vector<double>& theta,
+                                  double guess);
+
+// Sweeps (docs/iqc.md, Sweeps): one analysis per value, in increasing order, each seeded with
+// the optimum of the last feasible value before it (the first member of its population). For the
+// bound, a multiplier of b also covers every smaller b, so the results are made non-decreasing
+// in b: where the bound of b_k exceeds that of the next larger b, that multiplier is verified at
+// b_k. Results are returned in the order of the values given.
+std::vector<AnalysisResult> sweep_bound(const AnalysisProblem& base,
+                                        const std::vector<double>& bounds);
+std::vector<AnalysisResult> sweep_final_time(const AnalysisProblem& base,
+                                             const std::vector<double>& final_times_s);
 
 // The extended system of a problem (plant plus the uncertainty's filter).
 LtvSystem extended_system(const AnalysisProblem& problem);

@@ -121,7 +121,10 @@ LshadeResult lshade_minimize(const LazyObjective& objective, const std::vector<P
     return b;
   };
 
+  int stalled = 0;  // generations without an improvement of the best above the resolution
   while (D > 0 && result.evaluations < max_nfe && pop.size() >= 2) {
+    if (opt.stall_generations > 0 && stalled >= opt.stall_generations) break;
+    const double best_before = pop[best_index()].f;
     const std::size_t np = pop.size();
     std::vector<std::size_t> order(np);
     std::iota(order.begin(), order.end(), 0);
@@ -219,6 +222,11 @@ LshadeResult lshade_minimize(const LazyObjective& objective, const std::vector<P
     while (archive.size() > archive_max)
       archive.erase(archive.begin() + static_cast<long>(pick(rng, archive.size())));
     ++result.generations;
+    const double best_after = pop[best_index()].f;
+    const bool improved = std::isfinite(best_after) &&
+                          (!std::isfinite(best_before) ||
+                           best_after < best_before * (1.0 - opt.stop_relative_spread));
+    stalled = improved ? 0 : stalled + 1;
   }
 
   const std::size_t b = best_index();
@@ -228,8 +236,9 @@ LshadeResult lshade_minimize(const LazyObjective& objective, const std::vector<P
   return result;
 }
 
-LshadeResult compass_polish(const LazyObjective& objective, const std::vector<ParameterSpec>& box,
-                            const LshadeResult& start, const PolishOptions& opt,
+LshadeResult compass_polish(const PolishObjective& objective,
+                            const std::vector<ParameterSpec>& box, const LshadeResult& start,
+                            const PolishOptions& opt,
                             const std::vector<PolishCoordinates>& coordinates) {
   LshadeResult result = start;
   result.evaluations = 0;
@@ -257,8 +266,7 @@ LshadeResult compass_polish(const LazyObjective& objective, const std::vector<Pa
   std::vector<double> move;  // last successful step (search coordinates)
   for (int it = 0; it < opt.max_iterations; ++it) {
     // Neighbours along the coordinates of every system and, after a successful step, the point
-    // one more such step ahead (Hooke-Jeeves pattern move), clamped into the box; evaluated in
-    // parallel.
+    // one more such step ahead (Hooke-Jeeves pattern move), clamped into the box.
     std::vector<std::vector<double>> xs;
     auto add = [&](std::vector<double> theta) {
       for (std::size_t j = 0; j < D; ++j)
@@ -283,25 +291,44 @@ LshadeResult compass_polish(const LazyObjective& objective, const std::vector<Pa
           if (c.to_theta(yy, theta)) add(theta);
         }
     }
-    const LazyValue parent{result.best_value, true, result.best_aux};
-    std::vector<LazyValue> vals(xs.size());
+    // One test of each at the level the current point must be beaten by, in parallel; then the
+    // values of the (at most `resolve`) feasible ones with the highest scores.
+    const double level = result.best_value * (1.0 - opt.rel_tol);
+    std::vector<PolishProbe> probes(xs.size());
     const long n = static_cast<long>(xs.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
     for (long i = 0; i < n; ++i) {
       const auto k = static_cast<std::size_t>(i);
-      vals[k] = objective(xs[k], parent);
+      probes[k] = objective.probe(xs[k], level);
     }
     result.evaluations += static_cast<int>(xs.size());
     ++result.generations;
-    std::size_t best = xs.size();
+    std::vector<std::size_t> winners;
     for (std::size_t k = 0; k < xs.size(); ++k)
+      if (probes[k].feasible) winners.push_back(k);
+    std::stable_sort(winners.begin(), winners.end(), [&](std::size_t a, std::size_t b) {
+      return probes[a].score > probes[b].score;
+    });
+    if (winners.size() > static_cast<std::size_t>(std::max(opt.resolve, 1)))
+      winners.resize(static_cast<std::size_t>(std::max(opt.resolve, 1)));
+    const LazyValue parent{result.best_value, true, result.best_aux};
+    std::vector<LazyValue> vals(winners.size());
+    const long nw = static_cast<long>(winners.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+    for (long i = 0; i < nw; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      vals[k] = objective.resolve(xs[winners[k]], level, probes[winners[k]], parent);
+    }
+    std::size_t best = winners.size();
+    for (std::size_t k = 0; k < winners.size(); ++k)
       if (vals[k].beats && vals[k].value < result.best_value &&
-          (best == xs.size() || vals[k].value < vals[best].value))
+          (best == winners.size() || vals[k].value < vals[best].value))
         best = k;
-    if (best < xs.size()) {
+    if (best < winners.size()) {
+      const auto& x = xs[winners[best]];
       move.resize(D);
-      for (std::size_t j = 0; j < D; ++j) move[j] = xs[best][j] - result.best_x[j];
-      result.best_x = xs[best];
+      for (std::size_t j = 0; j < D; ++j) move[j] = x[j] - result.best_x[j];
+      result.best_x = x;
       result.best_value = vals[best].value;
       if (std::isfinite(vals[best].aux)) result.best_aux = vals[best].aux;
       continue;

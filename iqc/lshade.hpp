@@ -28,6 +28,9 @@ struct LshadeOptions {
   double archive_rate = 1.4;
   int max_evaluations = 0;             // 0: 5 * NP_init
   double stop_relative_spread = 1e-3;  // stop when (worst - best) <= this * best (0: never)
+  // Stop after this many consecutive generations in which the best value did not improve by more
+  // than stop_relative_spread (relative); 0: never.
+  int stall_generations = 3;
   std::uint64_t seed = 1;
   int threads = 0;  // 0: OpenMP default
   // Initial members after the first are evaluated in batches of this size against the best
@@ -62,12 +65,16 @@ LshadeResult lshade_minimize(const LazyObjective& objective, const std::vector<P
 // point. The neighbours are y +- h scale_k e_k in each of the given coordinate systems y(theta)
 // (default: the search coordinates, scale = box width) and, after a success, one Hooke-Jeeves
 // pattern move; h starts at initial_step and is halved whenever no neighbour beats the current
-// point, until it is below min_step. The neighbours of an iteration are evaluated in parallel
-// with the lazy objective against the current point, and the best winner (lowest index on ties)
-// moves it, so the result does not depend on the thread count.
+// point, until it is below min_step. Each neighbour is tested once, in parallel, at the value the
+// current point must be beaten by (best (1 - rel_tol)); of those that pass, only the `resolve`
+// with the highest scores (for the IQC analysis: the margin of P(t0) at that level) get a value,
+// and the best of them moves the point. Ties go to the lowest index, so the result does not
+// depend on the thread count.
 struct PolishOptions {
   double initial_step = 0.1;
   double min_step = 1e-3;
+  double rel_tol = 1e-4;  // a neighbour must beat the current value by this (relative)
+  int resolve = 2;
   int max_iterations = 60;
   int threads = 0;
 };
@@ -80,8 +87,24 @@ struct PolishCoordinates {
   std::function<bool(const std::vector<double>& y, std::vector<double>& theta)> to_theta;
 };
 
-LshadeResult compass_polish(const LazyObjective& objective, const std::vector<ParameterSpec>& box,
-                            const LshadeResult& start, const PolishOptions& options,
+struct PolishProbe {
+  bool feasible = false;
+  double score = 0.0;  // larger: more clearly below the level
+  double margin = std::numeric_limits<double>::quiet_NaN();
+};
+
+struct PolishObjective {
+  // Whether x beats `level`, with a score.
+  std::function<PolishProbe(const std::vector<double>& x, double level)> probe;
+  // The value of x, known to beat `level` (by `probe`).
+  std::function<LazyValue(const std::vector<double>& x, double level, const PolishProbe& probe,
+                          const LazyValue& parent)>
+      resolve;
+};
+
+LshadeResult compass_polish(const PolishObjective& objective,
+                            const std::vector<ParameterSpec>& box, const LshadeResult& start,
+                            const PolishOptions& options,
                             const std::vector<PolishCoordinates>& coordinates = {});
 
 }  // namespace hale::iqc
