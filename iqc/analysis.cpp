@@ -98,6 +98,7 @@ AnalysisResult analyse(const AnalysisProblem& p) {
   // steers the search.
   RdeOptions member_rde = p.settings.rde;
   member_rde.ode.rel_tol = std::max(p.settings.member_rel_tol, p.settings.rde.ode.rel_tol);
+  member_rde.escape_ratio = std::min(p.settings.member_escape_ratio, p.settings.rde.escape_ratio);
   const ExtendedSizes sz = sizes_of(p);
   auto make_objective = [&](const BisectionOptions& search) {
    return [&, search](const std::vector<double>& theta, const LazyValue& parent) {

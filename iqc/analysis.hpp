@@ -18,6 +18,10 @@ namespace hale::iqc {
 struct AnalysisSettings {
   RdeOptions rde;                // final bisection and nominal analyses
   double member_rel_tol = 1e-5;  // Riccati tolerance while the optimiser explores
+  // Escape level while the optimiser explores (relative, as RdeOptions::escape_ratio): declaring
+  // escape there over-estimates a member's gamma* by about 1e-6 relative, far below the member
+  // resolution, and saves a fifth of the steps of an infeasible solve (docs/iqc.md).
+  double member_escape_ratio = 1e6;
   BisectionOptions bisection;    // for optimiser members (coarse)
   double final_rel_tol = 1e-5;   // refinement of the best multiplier
   LshadeOptions optimizer;

@@ -13,19 +13,21 @@ void dgees_(const char* jobvs, const char* sort, int (*select)(const double*, co
 namespace hale::iqc {
 namespace {
 
-// Solves A' X + X B + 2 s X = R for 1x1 or 2x2 blocks A (p x p) and B (q x q) through the
-// Kronecker form (I_q (x) A' + B' (x) I_p + 2 s I) vec(X) = vec(R), at most 4 x 4, by Gaussian
-// elimination with partial pivoting. Returns false if the block system is singular.
-bool solve_block(const double* A, int lda, int p, const double* B, int ldb, int q, double shift,
-                 const double* R, double* X, int ldx) {
+// LU factors (partial pivoting) of the Kronecker form (I_q (x) A' + B' (x) I_p + 2 s I) of
+// A' X + X B + 2 s X = R for 1x1 or 2x2 blocks A (p x p) and B (q x q), at most 4 x 4. vec index
+// of X(a, b) is a + p b.
+bool factor_block(const double* A, int lda, int p, const double* B, int ldb, int q, double shift,
+                  LyapunovSolver::BlockLu& f) {
   const int m = p * q;
-  double K[4][4] = {};
-  double rhs[4];
-  // vec index of X(a, b) is a + p b.
+  f.m = m;
+  f.p = p;
+  f.q = q;
+  double(&K)[4][4] = f.lu;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) K[i][j] = 0.0;
   for (int b = 0; b < q; ++b)
     for (int a = 0; a < p; ++a) {
       const int row = a + p * b;
-      rhs[row] = R[row];
       // (A' X)(a, b) = sum_c A(c, a) X(c, b)
       for (int c = 0; c < p; ++c) K[row][c + p * b] += A[c + lda * a];
       // (X B)(a, b) = sum_d X(a, d) B(d, b)
@@ -36,26 +38,33 @@ bool solve_block(const double* A, int lda, int p, const double* B, int ldb, int 
     int piv = col;
     for (int r = col + 1; r < m; ++r)
       if (std::abs(K[r][col]) > std::abs(K[piv][col])) piv = r;
+    f.perm[col] = piv;
     if (!(std::abs(K[piv][col]) > 0.0)) return false;
-    if (piv != col) {
+    if (piv != col)
       for (int k = 0; k < m; ++k) std::swap(K[piv][k], K[col][k]);
-      std::swap(rhs[piv], rhs[col]);
-    }
     for (int r = col + 1; r < m; ++r) {
-      const double f = K[r][col] / K[col][col];
-      for (int k = col + 1; k < m; ++k) K[r][k] -= f * K[col][k];
-      rhs[r] -= f * rhs[col];
+      K[r][col] /= K[col][col];
+      for (int k = col + 1; k < m; ++k) K[r][k] -= K[r][col] * K[col][k];
     }
   }
-  double sol[4];
+  return true;
+}
+
+// x = K^-1 rhs with the factors of factor_block (rhs is overwritten).
+void apply_block(const LyapunovSolver::BlockLu& f, double* rhs, double* x) {
+  const int m = f.m;
+  const auto& K = f.lu;
+  // The row interchanges first (the multipliers are stored in the final row order), then the
+  // unit lower and the upper triangular solves.
+  for (int col = 0; col < m; ++col)
+    if (f.perm[col] != col) std::swap(rhs[col], rhs[f.perm[col]]);
+  for (int col = 0; col < m; ++col)
+    for (int r = col + 1; r < m; ++r) rhs[r] -= K[r][col] * rhs[col];
   for (int r = m - 1; r >= 0; --r) {
     double v = rhs[r];
-    for (int k = r + 1; k < m; ++k) v -= K[r][k] * sol[k];
-    sol[r] = v / K[r][r];
+    for (int k = r + 1; k < m; ++k) v -= K[r][k] * x[k];
+    x[r] = v / K[r][r];
   }
-  for (int b = 0; b < q; ++b)
-    for (int a = 0; a < p; ++a) X[a + ldx * b] = sol[a + p * b];
-  return true;
 }
 
 }  // namespace
@@ -72,6 +81,7 @@ bool LyapunovSolver::factor(const Eigen::MatrixXd& K) {
   if (lapack_work_.size() < lwork) lapack_work_.resize(lwork);
   dgees_("V", "N", nullptr, &n, T_.data(), &n, &sdim, wr.data(), wi.data(), U_.data(), &n,
          lapack_work_.data(), &lwork, nullptr, &info);
+  block_lu_.clear();
   if (info != 0) return false;
   // Diagonal blocks of the real Schur form: 2 x 2 where a complex pair sits.
   block_start_.clear();
@@ -109,14 +119,78 @@ bool LyapunovSolver::solve(double shift, const Eigen::MatrixXd& C, Eigen::Matrix
           for (int k = 0; k < c; ++k) v -= X_(r + a, k) * t_col2[k];
           local[a + p * b] = v;
         }
-      double* x = X_.data() + r + static_cast<std::ptrdiff_t>(ld) * c;
-      if (!solve_block(T + r + static_cast<std::ptrdiff_t>(ld) * r, ld, p,
-                       T + c + static_cast<std::ptrdiff_t>(ld) * c, ld, q, shift, local, x, ld))
+      BlockLu f;
+      if (!factor_block(T + r + static_cast<std::ptrdiff_t>(ld) * r, ld, p,
+                        T + c + static_cast<std::ptrdiff_t>(ld) * c, ld, q, shift, f))
         return false;
+      double xb[4];
+      apply_block(f, local, xb);
+      for (int b = 0; b < q; ++b)
+        for (int a = 0; a < p; ++a) X_(r + a, c + b) = xb[a + p * b];
     }
   }
   work_.noalias() = U_ * X_;
   E.noalias() = work_ * U_.transpose();
+  return E.allFinite();
+}
+
+bool LyapunovSolver::solve_symmetric(double shift, const Eigen::MatrixXd& C, Eigen::MatrixXd& E) {
+  const auto n = T_.rows();
+  // As solve() for symmetric C, where X and E are symmetric: only the upper triangle of the
+  // transformed right-hand side is formed, only the blocks (i, j >= i) are solved (each mirrored
+  // at once, so that every sum reads contiguous columns), and E is assembled from its upper
+  // triangle.
+  work_.noalias() = C.selfadjointView<Eigen::Upper>() * U_;
+  rhs_.resize(n, n);
+  rhs_.triangularView<Eigen::Upper>() = U_.transpose() * work_;
+  X_.resize(n, n);
+  const double* T = T_.data();
+  double* Xd = X_.data();
+  const auto ld = static_cast<std::ptrdiff_t>(n);
+  const std::size_t nb = block_start_.size() - 1;
+  // The block factors depend on the shift only; CVODE keeps its step (and so the shift) over
+  // several Newton iterations, so they are kept for the last shift.
+  const bool refactor = !(cached_shift_ == shift) || block_lu_.empty();
+  if (refactor) block_lu_.resize(nb * (nb + 1) / 2);
+  cached_shift_ = shift;
+  double local[4], x[4];
+  std::size_t pair = 0;
+  for (std::size_t bi = 0; bi < nb; ++bi) {
+    const int r = block_start_[bi], p = block_start_[bi + 1] - r;
+    for (std::size_t bj = bi; bj < nb; ++bj, ++pair) {
+      const int c = block_start_[bj], q = block_start_[bj + 1] - c;
+      for (int b = 0; b < q; ++b)
+        for (int a = 0; a < p; ++a) {
+          const int i = r + a, j = c + b;
+          // R_ij - sum_{k<r} T(k, i) X(k, j) - sum_{k<c} X(k, i) T(k, j)   (X symmetric)
+          double v = i <= j ? rhs_(i, j) : rhs_(j, i);
+          const double* ti = T + ld * i;
+          const double* xj = Xd + ld * j;
+          double s0 = 0.0, s1 = 0.0;
+          for (int k = 0; k < r; ++k) s0 += ti[k] * xj[k];
+          const double* xi = Xd + ld * i;
+          const double* tj = T + ld * j;
+          for (int k = 0; k < c; ++k) s1 += xi[k] * tj[k];
+          local[a + p * b] = v - s0 - s1;
+        }
+      if (refactor && !factor_block(T + r + ld * r, static_cast<int>(ld), p, T + c + ld * c,
+                                    static_cast<int>(ld), q, shift, block_lu_[pair])) {
+        block_lu_.clear();
+        return false;
+      }
+      apply_block(block_lu_[pair], local, x);
+      for (int b = 0; b < q; ++b)
+        for (int a = 0; a < p; ++a) {
+          X_(r + a, c + b) = x[a + p * b];
+          X_(c + b, r + a) = x[a + p * b];
+        }
+    }
+  }
+  work_.noalias() = U_ * X_;
+  E.resize(n, n);
+  E.triangularView<Eigen::Upper>() = work_ * U_.transpose();
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (Eigen::Index i = j + 1; i < n; ++i) E(i, j) = E(j, i);
   return E.allFinite();
 }
 

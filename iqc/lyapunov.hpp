@@ -13,15 +13,26 @@ namespace hale::iqc {
 
 class LyapunovSolver {
  public:
+  // LU factors of one block equation of the quasi-triangular solve (at most 4 x 4).
+  struct BlockLu {
+    double lu[4][4];
+    int perm[4];
+    int m = 0, p = 0, q = 0;
+  };
   // Returns false if the Schur decomposition fails (non-finite K).
   bool factor(const Eigen::MatrixXd& K);
   // Solves for E; returns false if the shifted equation is (numerically) singular.
   bool solve(double shift, const Eigen::MatrixXd& C, Eigen::MatrixXd& E);
+  // The same for symmetric C (only its upper triangle is read); E is exactly symmetric. About
+  // half the work of solve().
+  bool solve_symmetric(double shift, const Eigen::MatrixXd& C, Eigen::MatrixXd& E);
 
  private:
   Eigen::MatrixXd U_, T_, work_, rhs_, X_;
   Eigen::VectorXd lapack_work_;
   std::vector<int> block_start_;  // first index of each diagonal block of T, then n
+  std::vector<BlockLu> block_lu_;  // symmetric solve: factors of the blocks (i, j >= i)
+  double cached_shift_ = 0.0;      // the shift of block_lu_
 };
 
 }  // namespace hale::iqc

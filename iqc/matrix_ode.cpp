@@ -49,6 +49,7 @@ struct Workspace {
   double failure_t = 0.0;
   long prec_solves = 0;
   long jac_products = 0;
+  bool symmetric = false;  // state kept exactly symmetric (modified Newton solver)
 };
 
 Eigen::Map<Eigen::MatrixXd> as_matrix(N_Vector v, Eigen::Index n) {
@@ -66,7 +67,13 @@ int rhs_fn(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
     }
     return -1;
   }
-  as_matrix(ydot, w->n) = w->F;
+  if (w->symmetric) {
+    // The exact right-hand side of a symmetric equation is symmetric; products such as C'MC
+    // and U'R^-1U are not, to the last bit.
+    as_matrix(ydot, w->n) = 0.5 * (w->F + w->F.transpose());
+  } else {
+    as_matrix(ydot, w->n) = w->F;
+  }
   return 0;
 }
 
@@ -111,7 +118,11 @@ int psolve_fn(sunrealtype /*t*/, N_Vector /*y*/, N_Vector /*fy*/, N_Vector r, N_
   const auto R = as_matrix(r, w->n);
   w->C = -R / gamma;
   ++w->prec_solves;
-  if (!w->lyap.solve(-1.0 / (2.0 * gamma), w->C, w->E)) return 1;
+  // The modified Newton iteration keeps every vector exactly symmetric (rhs_fn symmetrises F),
+  // so its solves use the symmetric variant; GMRES needs the general one.
+  const bool ok = w->symmetric ? w->lyap.solve_symmetric(-1.0 / (2.0 * gamma), w->C, w->E)
+                               : w->lyap.solve(-1.0 / (2.0 * gamma), w->C, w->E);
+  if (!ok) return 1;
   as_matrix(z, w->n) = w->E;
   return 0;
 }
@@ -211,12 +222,17 @@ MatrixOdeResult integrate_matrix_ode(MatrixOde& ode, double t_start, double t_en
   Workspace w;
   w.ode = &ode;
   w.n = P.rows();
+  w.symmetric = options.linear_solver == LinearSolverKind::kNewtonLyapunov;
   const auto n2 = static_cast<sunindextype>(w.n * w.n);
 
   Context ctx;
   std::unique_ptr<_generic_N_Vector, VectorFree> y(N_VNew_Serial(n2, ctx.ctx));
   use_fast_serial_ops(y.get());  // before CVodeInit, which clones its vectors from y
-  as_matrix(y.get(), w.n) = P;
+  if (w.symmetric) {
+    as_matrix(y.get(), w.n) = 0.5 * (P + P.transpose());
+  } else {
+    as_matrix(y.get(), w.n) = P;
+  }
   std::unique_ptr<void, CvodeFree> mem(CVodeCreate(CV_BDF, ctx.ctx));
   CVodeSetErrHandlerFn(mem.get(), silent_error_handler, nullptr);
   CVodeInit(mem.get(), rhs_fn, t_start, y.get());

@@ -159,12 +159,14 @@ LoadedProblem load_problem(const std::string& path, const Overrides& overrides) 
   AnalysisSettings& s = p.settings;
   if (top.has("riccati")) {
     const YamlMap r = top.map("riccati");
-    r.allow_only({"rel_tol", "member_rel_tol", "abs_tol_ratio", "escape_ratio", "max_steps",
-                  "linear_solver"});
+    r.allow_only({"rel_tol", "member_rel_tol", "abs_tol_ratio", "escape_ratio",
+                  "member_escape_ratio", "max_steps", "linear_solver"});
     s.member_rel_tol = r.number_in("member_rel_tol", 1e-12, 1e-2, s.member_rel_tol);
     s.rde.ode.rel_tol = r.number_in("rel_tol", 1e-12, 1e-2, s.rde.ode.rel_tol);
     s.rde.abs_tol_ratio = r.number_in("abs_tol_ratio", 1e-16, 1e-2, s.rde.abs_tol_ratio);
     s.rde.escape_ratio = r.number_in("escape_ratio", 1e2, 1e15, s.rde.escape_ratio);
+    s.member_escape_ratio =
+        r.number_in("member_escape_ratio", 1e2, 1e15, s.member_escape_ratio);
     s.rde.ode.max_steps = r.integer("max_steps", static_cast<int>(s.rde.ode.max_steps));
     const std::string solver = r.choice(
         "linear_solver", {"newton_lyapunov", "krylov_lyapunov", "dense"}, "newton_lyapunov");
