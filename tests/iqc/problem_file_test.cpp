@@ -143,5 +143,26 @@ TEST(ProblemFile, CliExitCodes) {
   EXPECT_EQ(header, "time_s,d_wind_mps");
 }
 
+// --sweep-horizon gives horizon lengths T - t0: from t0 = 0.5 s, lengths 0.5 and 1.5 s end at
+// 1.0 and 2.0 s; a length of 2.5 s ends past the grid (2.0 s): bad input.
+TEST(ProblemFile, CliHorizonSweepIsMeasuredFromT0) {
+  const char* exe = std::getenv("HALE_EXE");
+  if (exe == nullptr) GTEST_SKIP() << "HALE_EXE not set (run through ctest)";
+  const std::string dir = temp_dir();
+  write_system_file(dir + "small.mat", small_system());
+  std::string yaml = good_yaml();
+  yaml.replace(yaml.find("[0.0, 2.0]"), 10, "[0.5, 2.0]");
+  write(dir + "cli_h.yaml", yaml + "optimizer: {max_evaluations: 40}\n");
+  const std::string quiet = " > " + dir + "sweep.json 2> " + dir + "err.txt";
+  const std::string cmd = std::string(exe) + " iqc --problem " + dir + "cli_h.yaml --json";
+  EXPECT_EQ(WEXITSTATUS(std::system((cmd + " --sweep-horizon 0.5:1.0:1.5" + quiet).c_str())), 0);
+  std::ifstream in(dir + "sweep.json");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char* key : {"\"final_time_s\": 1.0", "\"final_time_s\": 2.0",
+                          "\"horizon_length_s\": 0.5", "\"horizon_length_s\": 1.5"})
+    EXPECT_NE(text.find(key), std::string::npos) << key << " in " << text.substr(0, 300);
+  EXPECT_EQ(WEXITSTATUS(std::system((cmd + " --sweep-horizon 0.5:1.0:2.5" + quiet).c_str())), 2);
+}
+
 }  // namespace
 }  // namespace hale::iqc

@@ -225,6 +225,34 @@ TEST(RobustBound, StaticRealAndSectorClasses) {
   }
 }
 
+// A sweep over b (given out of order) is exactly non-decreasing in b (the uncertainty sets are
+// nested), stays above every sampled static gain of each b, and is identical for 1 and 2 threads.
+TEST(RobustBound, SweepNonDecreasingAndThreadIndependent) {
+  const std::vector<double> bounds = {0.4, 0.0, 0.6, 0.2};
+  AnalysisProblem one = problem(0.1);
+  AnalysisProblem two = problem(0.1);
+  two.settings.optimizer.threads = 2;
+  const std::vector<AnalysisResult> a = sweep_bound(one, bounds);
+  const std::vector<AnalysisResult> c = sweep_bound(two, bounds);
+  ASSERT_EQ(a.size(), bounds.size());
+  for (std::size_t k = 0; k < bounds.size(); ++k) {
+    ASSERT_TRUE(a[k].feasible) << "b = " << bounds[k] << ": " << a[k].reason;
+    EXPECT_EQ(a[k].gamma, c[k].gamma) << "b = " << bounds[k];  // bit-identical
+    EXPECT_EQ(a[k].theta, c[k].theta);
+    for (int i = 0; i <= 10; ++i) {
+      const double delta = -bounds[k] + 2.0 * bounds[k] * i / 10.0;
+      const double g = nominal_gain_euclidean(closed_loop(one.plant, delta, 0.0), {0, 1, 0, 1},
+                                              one.horizon, {})
+                           .gamma;
+      EXPECT_LE(g, a[k].gamma * (1.0 + kSolverSlack)) << "b = " << bounds[k] << ", " << delta;
+    }
+  }
+  // Increasing b: 0.0 (index 1), 0.2 (3), 0.4 (0), 0.6 (2).
+  EXPECT_LE(a[1].gamma, a[3].gamma);
+  EXPECT_LE(a[3].gamma, a[0].gamma);
+  EXPECT_LE(a[0].gamma, a[2].gamma);
+}
+
 TEST(RobustBound, LargeBoundIsInfeasibleWithReason) {
   const AnalysisResult r = analyse(problem(20.0));
   EXPECT_FALSE(r.feasible);
