@@ -1,7 +1,12 @@
 // Robust finite-horizon IQC bound on the 20-state LTV example (data/iqc/example_ltv20.*): one
-// bound, a 12-point sweep over b, and single Riccati solves. Counters report Riccati solves per
-// bound and the time per solve. Run: <build>/bench/bench_iqc --benchmark_min_time=0
+// bound, a 12-point sweep over b, and single Riccati solves with each linear solver. Counters
+// report Riccati solves per bound and the time per solve. With HALE_IQC_BENCH_PROBLEM set to a
+// problem file (for the takeoff: `hale linearize --scenario data/scenarios/takeoff.yaml --out DIR
+// --order 12`, then DIR/problem.yaml) the same is measured on it, plus a 10-point horizon sweep
+// (T - t0 = 1..10 s). Run: <build>/bench/bench_iqc --benchmark_min_time=0
 #include <benchmark/benchmark.h>
+
+#include <cstdlib>
 
 #include "iqc/analysis.hpp"
 #include "iqc/example_system.hpp"
@@ -14,38 +19,98 @@ hale::iqc::AnalysisProblem example_problem() {
       .problem;
 }
 
+bool given_problem(hale::iqc::AnalysisProblem& p, benchmark::State& state) {
+  const char* file = std::getenv("HALE_IQC_BENCH_PROBLEM");
+  if (file == nullptr) {
+    state.SkipWithError("HALE_IQC_BENCH_PROBLEM not set");
+    return false;
+  }
+  p = hale::iqc::load_problem(file).problem;
+  return true;
+}
+
+void report(benchmark::State& state, const hale::iqc::AnalysisResult& r) {
+  state.counters["gamma"] = r.gamma;
+  state.counters["riccati_solves"] = static_cast<double>(r.riccati_solves);
+  state.counters["optimizer_solves"] = static_cast<double>(r.optimizer_solves);
+  state.counters["polish_solves"] = static_cast<double>(r.polish_solves);
+  state.counters["ms_per_solve"] = 1e3 * r.seconds / static_cast<double>(r.riccati_solves);
+  state.counters["evaluations"] = r.optimizer_evaluations;
+}
+
+void report_sweep(benchmark::State& state, const std::vector<hale::iqc::AnalysisResult>& rs) {
+  double solves = 0.0;
+  int feasible = 0;
+  for (const auto& r : rs) {
+    solves += static_cast<double>(r.riccati_solves);
+    feasible += r.feasible ? 1 : 0;
+  }
+  state.counters["riccati_solves"] = solves;
+  state.counters["feasible_points"] = feasible;
+}
+
 void BM_RobustBound(benchmark::State& state) {
   auto p = example_problem();
   p.settings.optimizer.threads = static_cast<int>(state.range(0));
   hale::iqc::AnalysisResult r;
   for (auto _ : state) r = hale::iqc::analyse(p);
-  state.counters["gamma"] = r.gamma;
-  state.counters["riccati_solves"] = static_cast<double>(r.riccati_solves);
-  state.counters["ms_per_solve"] = 1e3 * r.seconds / static_cast<double>(r.riccati_solves);
-  state.counters["evaluations"] = r.optimizer_evaluations;
+  report(state, r);
 }
 BENCHMARK(BM_RobustBound)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond);
 
+std::vector<double> bounds12() {
+  std::vector<double> b;
+  for (int i = 0; i < 12; ++i) b.push_back(0.05 * (i + 1));
+  return b;
+}
+
 void BM_SweepBound12(benchmark::State& state) {
-  const auto base = example_problem();
-  long solves = 0;
+  auto p = example_problem();
+  p.settings.optimizer.threads = 2;
+  std::vector<hale::iqc::AnalysisResult> rs;
+  for (auto _ : state) rs = hale::iqc::sweep_bound(p, bounds12());
+  report_sweep(state, rs);
   double largest = 0.0;
-  for (auto _ : state) {
-    for (int i = 0; i < 12; ++i) {
-      auto p = base;
-      p.settings.optimizer.threads = 2;
-      const double b = 0.05 * (i + 1);
-      p.uncertainty.set_bound(b);
-      const auto r = hale::iqc::analyse(p);
-      solves += r.riccati_solves;
-      if (r.feasible) largest = b;
-    }
-  }
-  state.counters["riccati_solves"] = static_cast<double>(solves);
+  for (std::size_t i = 0; i < rs.size(); ++i)
+    if (rs[i].feasible) largest = bounds12()[i];
   state.counters["largest_feasible_b"] = largest;
 }
 BENCHMARK(BM_SweepBound12)->Iterations(1)->Unit(benchmark::kSecond);
 
+void BM_ProblemBound(benchmark::State& state) {
+  hale::iqc::AnalysisProblem p;
+  if (!given_problem(p, state)) return;
+  p.settings.optimizer.threads = static_cast<int>(state.range(0));
+  hale::iqc::AnalysisResult r;
+  for (auto _ : state) r = hale::iqc::analyse(p);
+  report(state, r);
+}
+BENCHMARK(BM_ProblemBound)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond);
+
+void BM_ProblemSweepBound12(benchmark::State& state) {
+  hale::iqc::AnalysisProblem p;
+  if (!given_problem(p, state)) return;
+  p.settings.optimizer.threads = 2;
+  std::vector<hale::iqc::AnalysisResult> rs;
+  for (auto _ : state) rs = hale::iqc::sweep_bound(p, bounds12());
+  report_sweep(state, rs);
+}
+BENCHMARK(BM_ProblemSweepBound12)->Iterations(1)->Unit(benchmark::kSecond);
+
+void BM_ProblemSweepHorizon10(benchmark::State& state) {
+  hale::iqc::AnalysisProblem p;
+  if (!given_problem(p, state)) return;
+  p.settings.optimizer.threads = 2;
+  std::vector<double> tf;
+  for (int i = 1; i <= 10; ++i) tf.push_back(p.horizon.t0_s + i);
+  std::vector<hale::iqc::AnalysisResult> rs;
+  for (auto _ : state) rs = hale::iqc::sweep_final_time(p, tf);
+  report_sweep(state, rs);
+}
+BENCHMARK(BM_ProblemSweepHorizon10)->Iterations(1)->Unit(benchmark::kSecond);
+
+// Arg: 0 modified Newton with the exact Lyapunov solve (default), 1 GMRES with it as the
+// preconditioner, 2 dense direct with a difference-quotient Jacobian.
 void BM_SingleRiccatiSolve(benchmark::State& state) {
   const auto p = example_problem();
   const auto H = hale::iqc::extended_system(p);
