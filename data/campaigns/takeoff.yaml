@@ -45,7 +45,7 @@ dispersions:
 
 deviation:
   channel: altitude_m      # dh(t) = h(t) - h_nom(t)
-  bound: 1.162             # m: the IQC bound at b = 0.51 of the shipped aircraft (hale study,
+  bound: 1.150             # m: the IQC bound at b = 0.51 of the shipped aircraft (hale study,
                            # docs/study.md; the paper's DLR aircraft: 4.0 m); hale study passes its own
   confidence: 0.95
   quantiles: [0.0, 0.01, 0.05, 0.25, 0.5, 0.75, 0.95, 0.99, 1.0]
