@@ -96,16 +96,20 @@ AnalysisResult analyse(const AnalysisProblem& p) {
   // resolving it would only reproduce the parent's value). Members are explored with a looser
   // Riccati tolerance; the final bound is re-verified at the problem's tolerance, so this only
   // steers the search.
+  // The polish compares values to 1e-4 with solves at member_rel_tol; L-SHADE's members, compared
+  // to 1e-3, use the looser lshade_rel_tol (gamma* moves by about the tolerance, relative).
   RdeOptions member_rde = p.settings.rde;
   member_rde.ode.rel_tol = std::max(p.settings.member_rel_tol, p.settings.rde.ode.rel_tol);
   member_rde.escape_ratio = std::min(p.settings.member_escape_ratio, p.settings.rde.escape_ratio);
+  RdeOptions lshade_rde = member_rde;
+  lshade_rde.ode.rel_tol = std::max(p.settings.lshade_rel_tol, member_rde.ode.rel_tol);
   const ExtendedSizes sz = sizes_of(p);
-  auto make_objective = [&](const BisectionOptions& search) {
-   return [&, search](const std::vector<double>& theta, const LazyValue& parent) {
+  const BisectionOptions& search = p.settings.bisection;
+  const LazyObjective objective = [&](const std::vector<double>& theta, const LazyValue& parent) {
     const double member_tol = search.rel_tol;
     LazyValue v;
     const Eigen::MatrixXd M = p.uncertainty.matrix(theta);
-    auto test = [&](double g) { return solve_rde(H, sz, M, g, p.metric, p.horizon, member_rde); };
+    auto test = [&](double g) { return solve_rde(H, sz, M, g, p.metric, p.horizon, lshade_rde); };
     SearchStart from;
     from.lower = lower;
     from.guess = guess;
@@ -132,9 +136,7 @@ AnalysisResult analyse(const AnalysisProblem& p) {
       v.aux = std::isfinite(r.margin_slope) ? r.margin_slope : parent.aux;
     }
     return v;
-   };
   };
-  const LazyObjective objective = make_objective(p.settings.bisection);
 
   // The first member is the seed (a neighbouring analysis' optimum) if there is one, then the
   // centre of the box.
@@ -169,8 +171,8 @@ AnalysisResult analyse(const AnalysisProblem& p) {
         po.initial_step *= 0.25;
       PolishObjective pobj;
       pobj.probe = [&](const std::vector<double>& theta, double level) {
-        const RdeResult r = solve_rde(H, sz, p.uncertainty.matrix(theta), level, p.metric,
-                                      p.horizon, member_rde);
+        const RdeResult r =
+            solve_rde(H, sz, p.uncertainty.matrix(theta), level, p.metric, p.horizon, member_rde);
         member_solves += 1;
         PolishProbe pr;
         pr.feasible = r.feasible();
@@ -189,8 +191,8 @@ AnalysisResult analyse(const AnalysisProblem& p) {
         from.slope_hint = parent.aux;
         const Eigen::MatrixXd M = p.uncertainty.matrix(theta);
         const BisectionResult r = search_gamma(
-            [&](double g) { return solve_rde(H, sz, M, g, p.metric, p.horizon, member_rde); },
-            from, fine_members);
+            [&](double g) { return solve_rde(H, sz, M, g, p.metric, p.horizon, member_rde); }, from,
+            fine_members);
         member_solves += r.solves;
         LazyValue v;
         if (r.feasible) {
@@ -219,8 +221,7 @@ AnalysisResult analyse(const AnalysisProblem& p) {
       linear_coords.to_theta = [&](const std::vector<double>& y, std::vector<double>& th) {
         return p.uncertainty.theta_from_linear(y, th);
       };
-      const LshadeResult pol =
-          compass_polish(pobj, box, opt, po, {search_coords, linear_coords});
+      const LshadeResult pol = compass_polish(pobj, box, opt, po, {search_coords, linear_coords});
       opt.best_x = pol.best_x;
       opt.best_value = pol.best_value;
       opt.best_aux = pol.best_aux;

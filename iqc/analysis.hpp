@@ -17,13 +17,14 @@ namespace hale::iqc {
 
 struct AnalysisSettings {
   RdeOptions rde;                // final bisection and nominal analyses
-  double member_rel_tol = 1e-5;  // Riccati tolerance while the optimiser explores
+  double member_rel_tol = 1e-5;  // Riccati tolerance of the polish (search resolution 1e-4)
+  double lshade_rel_tol = 1e-4;  // Riccati tolerance of L-SHADE's members (resolution 1e-3)
   // Escape level while the optimiser explores (relative, as RdeOptions::escape_ratio): declaring
   // escape there over-estimates a member's gamma* by about 1e-6 relative, far below the member
   // resolution, and saves a fifth of the steps of an infeasible solve (docs/iqc.md).
   double member_escape_ratio = 1e6;
-  BisectionOptions bisection;    // for optimiser members (coarse)
-  double final_rel_tol = 1e-5;   // refinement of the best multiplier
+  BisectionOptions bisection;   // for optimiser members (coarse)
+  double final_rel_tol = 1e-5;  // refinement of the best multiplier
   LshadeOptions optimizer;
   // Initial members of the population (search coordinates), e.g. the optimum of a neighbouring
   // analysis in a sweep; the first is evaluated fully, the centre of the box follows them.

@@ -118,7 +118,8 @@ BisectionResult search_gamma(const FeasibilityTest& test, const SearchStart& sta
   } else {
     double g = std::max(start.guess, out.gamma_lower * (1.0 + options.rel_tol));
     const double g_max = options.max_gamma_ratio * std::max(start.guess, out.gamma_lower);
-    const double growth = start.growth > 1.0 ? start.growth : 4.0;
+    // A small first step (a guess known to be close) doubles on every failure, up to a factor 4.
+    double growth = start.growth > 1.0 ? std::min(start.growth, 4.0) : 4.0;
     while (true) {
       RdeResult r = run(g);
       if (r.feasible()) {
@@ -132,6 +133,7 @@ BisectionResult search_gamma(const FeasibilityTest& test, const SearchStart& sta
       out.last_infeasible = std::move(r);
       if (g >= g_max || out.solves >= options.max_solves) return out;
       g = std::min(growth * g, g_max);
+      growth = std::min(4.0, 1.0 + 2.0 * (growth - 1.0));
     }
   }
   out.feasible = true;

@@ -223,9 +223,9 @@ LshadeResult lshade_minimize(const LazyObjective& objective, const std::vector<P
       archive.erase(archive.begin() + static_cast<long>(pick(rng, archive.size())));
     ++result.generations;
     const double best_after = pop[best_index()].f;
-    const bool improved = std::isfinite(best_after) &&
-                          (!std::isfinite(best_before) ||
-                           best_after < best_before * (1.0 - opt.stop_relative_spread));
+    const bool improved =
+        std::isfinite(best_after) && (!std::isfinite(best_before) ||
+                                      best_after < best_before * (1.0 - opt.stop_relative_spread));
     stalled = improved ? 0 : stalled + 1;
   }
 
@@ -236,9 +236,8 @@ LshadeResult lshade_minimize(const LazyObjective& objective, const std::vector<P
   return result;
 }
 
-LshadeResult compass_polish(const PolishObjective& objective,
-                            const std::vector<ParameterSpec>& box, const LshadeResult& start,
-                            const PolishOptions& opt,
+LshadeResult compass_polish(const PolishObjective& objective, const std::vector<ParameterSpec>& box,
+                            const LshadeResult& start, const PolishOptions& opt,
                             const std::vector<PolishCoordinates>& coordinates) {
   LshadeResult result = start;
   result.evaluations = 0;

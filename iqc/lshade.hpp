@@ -47,7 +47,8 @@ struct LazyValue {
   double aux = std::numeric_limits<double>::quiet_NaN();
 };
 
-using LazyObjective = std::function<LazyValue(const std::vector<double>& x, const LazyValue& parent)>;
+using LazyObjective =
+    std::function<LazyValue(const std::vector<double>& x, const LazyValue& parent)>;
 
 struct LshadeResult {
   std::vector<double> best_x;
@@ -102,9 +103,8 @@ struct PolishObjective {
       resolve;
 };
 
-LshadeResult compass_polish(const PolishObjective& objective,
-                            const std::vector<ParameterSpec>& box, const LshadeResult& start,
-                            const PolishOptions& options,
+LshadeResult compass_polish(const PolishObjective& objective, const std::vector<ParameterSpec>& box,
+                            const LshadeResult& start, const PolishOptions& options,
                             const std::vector<PolishCoordinates>& coordinates = {});
 
 }  // namespace hale::iqc

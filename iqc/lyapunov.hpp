@@ -30,7 +30,7 @@ class LyapunovSolver {
  private:
   Eigen::MatrixXd U_, T_, work_, rhs_, X_;
   Eigen::VectorXd lapack_work_;
-  std::vector<int> block_start_;  // first index of each diagonal block of T, then n
+  std::vector<int> block_start_;   // first index of each diagonal block of T, then n
   std::vector<BlockLu> block_lu_;  // symmetric solve: factors of the blocks (i, j >= i)
   double cached_shift_ = 0.0;      // the shift of block_lu_
 };

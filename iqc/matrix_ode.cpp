@@ -3,8 +3,8 @@
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
 #include <sundials/sundials_linearsolver.h>
+#include <sunlinsol/sunlinsol_dense.h>
 #include <sunlinsol/sunlinsol_spgmr.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
@@ -163,7 +163,8 @@ int nl_setup(SUNLinearSolver s, SUNMatrix) {
   auto* c = content_of(s);
   if (c->p_setup == nullptr) return c->last_flag = SUNLS_SUCCESS;
   const int flag = c->p_setup(c->p_data);
-  c->last_flag = flag == 0 ? SUNLS_SUCCESS : (flag > 0 ? SUNLS_PSET_FAIL_REC : SUNLS_PSET_FAIL_UNREC);
+  c->last_flag =
+      flag == 0 ? SUNLS_SUCCESS : (flag > 0 ? SUNLS_PSET_FAIL_REC : SUNLS_PSET_FAIL_UNREC);
   return c->last_flag;
 }
 int nl_solve(SUNLinearSolver s, SUNMatrix, N_Vector x, N_Vector b, sunrealtype tol) {

@@ -159,14 +159,14 @@ LoadedProblem load_problem(const std::string& path, const Overrides& overrides) 
   AnalysisSettings& s = p.settings;
   if (top.has("riccati")) {
     const YamlMap r = top.map("riccati");
-    r.allow_only({"rel_tol", "member_rel_tol", "abs_tol_ratio", "escape_ratio",
+    r.allow_only({"rel_tol", "member_rel_tol", "lshade_rel_tol", "abs_tol_ratio", "escape_ratio",
                   "member_escape_ratio", "max_steps", "linear_solver"});
     s.member_rel_tol = r.number_in("member_rel_tol", 1e-12, 1e-2, s.member_rel_tol);
+    s.lshade_rel_tol = r.number_in("lshade_rel_tol", 1e-12, 1e-2, s.lshade_rel_tol);
     s.rde.ode.rel_tol = r.number_in("rel_tol", 1e-12, 1e-2, s.rde.ode.rel_tol);
     s.rde.abs_tol_ratio = r.number_in("abs_tol_ratio", 1e-16, 1e-2, s.rde.abs_tol_ratio);
     s.rde.escape_ratio = r.number_in("escape_ratio", 1e2, 1e15, s.rde.escape_ratio);
-    s.member_escape_ratio =
-        r.number_in("member_escape_ratio", 1e2, 1e15, s.member_escape_ratio);
+    s.member_escape_ratio = r.number_in("member_escape_ratio", 1e2, 1e15, s.member_escape_ratio);
     s.rde.ode.max_steps = r.integer("max_steps", static_cast<int>(s.rde.ode.max_steps));
     const std::string solver = r.choice(
         "linear_solver", {"newton_lyapunov", "krylov_lyapunov", "dense"}, "newton_lyapunov");
@@ -177,8 +177,9 @@ LoadedProblem load_problem(const std::string& path, const Overrides& overrides) 
   s.gramian.rel_tol = s.rde.ode.rel_tol;
   if (top.has("bisection")) {
     const YamlMap b = top.map("bisection");
-    b.allow_only({"rel_tol", "final_rel_tol", "max_gamma_ratio"});
+    b.allow_only({"rel_tol", "final_rel_tol", "polish_rel_tol", "max_gamma_ratio"});
     s.bisection.rel_tol = b.number_in("rel_tol", 1e-9, 0.5, s.bisection.rel_tol);
+    s.polish_rel_tol = b.number_in("polish_rel_tol", 1e-9, 0.5, s.polish_rel_tol);
     s.final_rel_tol = b.number_in("final_rel_tol", 1e-9, 0.5, s.final_rel_tol);
     s.bisection.max_gamma_ratio =
         b.number_in("max_gamma_ratio", 2.0, 1e12, s.bisection.max_gamma_ratio);
@@ -190,7 +191,7 @@ LoadedProblem load_problem(const std::string& path, const Overrides& overrides) 
     const YamlMap o = top.map("optimizer");
     o.allow_only({"seed", "max_evaluations", "np_init_per_dim", "np_min", "p_best", "memory_size",
                   "archive_rate", "log10_range", "max_correlation", "stop_relative_spread",
-                  "threads"});
+                  "stall_generations", "init_batch", "polish", "threads"});
     s.optimizer.seed = static_cast<std::uint64_t>(o.integer("seed", 1));
     s.optimizer.max_evaluations = o.integer("max_evaluations", 0);
     s.optimizer.np_init_per_dim = o.integer("np_init_per_dim", 18);
@@ -201,6 +202,14 @@ LoadedProblem load_problem(const std::string& path, const Overrides& overrides) 
     s.optimizer.stop_relative_spread =
         o.number_in("stop_relative_spread", 0.0, 1.0, s.optimizer.stop_relative_spread);
     s.optimizer.threads = o.integer("threads", 0);
+    s.optimizer.stall_generations = o.integer("stall_generations", s.optimizer.stall_generations);
+    if (s.optimizer.stall_generations < 0)
+      o.fail("stall_generations", std::to_string(s.optimizer.stall_generations),
+             "0 (never) or more");
+    s.optimizer.init_batch = o.integer("init_batch", s.optimizer.init_batch);
+    if (s.optimizer.init_batch < 1)
+      o.fail("init_batch", std::to_string(s.optimizer.init_batch), "at least 1");
+    s.polish = o.flag("polish", s.polish);
     if (o.has("log10_range")) {
       const auto r = o.numbers("log10_range");
       if (r.size() != 2 || !(r[1] > r[0]))

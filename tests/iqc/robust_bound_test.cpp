@@ -241,9 +241,9 @@ TEST(RobustBound, SweepNonDecreasingAndThreadIndependent) {
     EXPECT_EQ(a[k].theta, c[k].theta);
     for (int i = 0; i <= 10; ++i) {
       const double delta = -bounds[k] + 2.0 * bounds[k] * i / 10.0;
-      const double g = nominal_gain_euclidean(closed_loop(one.plant, delta, 0.0), {0, 1, 0, 1},
-                                              one.horizon, {})
-                           .gamma;
+      const double g =
+          nominal_gain_euclidean(closed_loop(one.plant, delta, 0.0), {0, 1, 0, 1}, one.horizon, {})
+              .gamma;
       EXPECT_LE(g, a[k].gamma * (1.0 + kSolverSlack)) << "b = " << bounds[k] << ", " << delta;
     }
   }
