@@ -155,7 +155,9 @@ AnalysisResult analyse(const AnalysisProblem& p) {
   final_start.guess = guess;
   final_start.t0_s = p.horizon.t0_s;
   if (!box.empty()) {
-    LshadeResult opt = lshade_minimize(objective, box, p.settings.optimizer, initial);
+    LshadeOptions lo = p.settings.optimizer;
+    if (!p.settings.seeds.empty()) lo.stall_generations = lo.seeded_stall_generations;
+    LshadeResult opt = lshade_minimize(objective, box, lo, initial);
     out.optimizer_solves = member_solves.load();
     if (p.settings.polish) {
       // Compass search in the search coordinates (log scales: large relative changes) and in

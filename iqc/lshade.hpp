@@ -29,8 +29,11 @@ struct LshadeOptions {
   int max_evaluations = 0;             // 0: 5 * NP_init
   double stop_relative_spread = 1e-3;  // stop when (worst - best) <= this * best (0: never)
   // Stop after this many consecutive generations in which the best value did not improve by more
-  // than stop_relative_spread (relative); 0: never.
-  int stall_generations = 3;
+  // than stop_relative_spread (relative); 0: never. The IQC analysis uses
+  // seeded_stall_generations instead when its first member is a seed (a sweep's neighbouring
+  // optimum, which the rest of the population rarely beats).
+  int stall_generations = 0;
+  int seeded_stall_generations = 3;
   std::uint64_t seed = 1;
   int threads = 0;  // 0: OpenMP default
   // Initial members after the first are evaluated in batches of this size against the best

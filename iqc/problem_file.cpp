@@ -191,7 +191,8 @@ LoadedProblem load_problem(const std::string& path, const Overrides& overrides) 
     const YamlMap o = top.map("optimizer");
     o.allow_only({"seed", "max_evaluations", "np_init_per_dim", "np_min", "p_best", "memory_size",
                   "archive_rate", "log10_range", "max_correlation", "stop_relative_spread",
-                  "stall_generations", "init_batch", "polish", "threads"});
+                  "stall_generations", "seeded_stall_generations", "init_batch", "polish",
+                  "threads"});
     s.optimizer.seed = static_cast<std::uint64_t>(o.integer("seed", 1));
     s.optimizer.max_evaluations = o.integer("max_evaluations", 0);
     s.optimizer.np_init_per_dim = o.integer("np_init_per_dim", 18);
@@ -205,6 +206,11 @@ LoadedProblem load_problem(const std::string& path, const Overrides& overrides) 
     s.optimizer.stall_generations = o.integer("stall_generations", s.optimizer.stall_generations);
     if (s.optimizer.stall_generations < 0)
       o.fail("stall_generations", std::to_string(s.optimizer.stall_generations),
+             "0 (never) or more");
+    s.optimizer.seeded_stall_generations =
+        o.integer("seeded_stall_generations", s.optimizer.seeded_stall_generations);
+    if (s.optimizer.seeded_stall_generations < 0)
+      o.fail("seeded_stall_generations", std::to_string(s.optimizer.seeded_stall_generations),
              "0 (never) or more");
     s.optimizer.init_batch = o.integer("init_batch", s.optimizer.init_batch);
     if (s.optimizer.init_batch < 1)
