@@ -18,13 +18,6 @@ double table_at(const std::vector<double>& x, const std::vector<double>& y, doub
   return interpolate(y, locate_clamped(x, xi));
 }
 
-// Cubic Hermite blend on a unit cell: values y0, y1 and slopes (times the cell width) m0, m1.
-inline double cell(double y0, double y1, double m0, double m1, double t) noexcept {
-  const double t2 = t * t;
-  const double t3 = t2 * t;
-  return (2.0 * t3 - 3.0 * t2 + 1.0) * y0 + (t3 - 2.0 * t2 + t) * m0 + (3.0 * t2 - 2.0 * t3) * y1 +
-         (t3 - t2) * m1;
-}
 }  // namespace
 
 AirfoilPolar::AirfoilPolar(std::string name, const std::vector<double>& alpha_rad,
@@ -63,35 +56,27 @@ AirfoilPolar::AirfoilPolar(std::string name, const std::vector<double>& alpha_ra
   zero_lift_alpha_ = a1 - table_at(alpha_rad, cl, a1) / lift_slope_;
 }
 
-PolarPoint AirfoilPolar::at(double alpha_rad) const {
+AirfoilPolar::Cell AirfoilPolar::cell_of(double alpha_rad) const noexcept {
   // Wrap into [-pi, pi) only when needed: std::remainder is slow and the hot path rarely leaves.
   double a = alpha_rad;
   if (a < -kPi || a >= kPi) a -= 2.0 * kPi * std::floor((a + kPi) / (2.0 * kPi));
   const double x = (a + kPi) * inv_step_;
   auto i = static_cast<std::size_t>(x);
   if (i >= cl_.size() - 1) i = cl_.size() - 2;
-  const double t = x - static_cast<double>(i);
-  const double t2 = t * t;
-  // d/dt of the cell cubic, for the lift slope.
-  const double slope = (6.0 * t2 - 6.0 * t) * (cl_[i] - cl_[i + 1]) +
-                       (3.0 * t2 - 4.0 * t + 1.0) * dcl_[i] + (3.0 * t2 - 2.0 * t) * dcl_[i + 1];
-  return {cell(cl_[i], cl_[i + 1], dcl_[i], dcl_[i + 1], t),
-          cell(cd_[i], cd_[i + 1], dcd_[i], dcd_[i + 1], t),
-          cell(cm_[i], cm_[i + 1], dcm_[i], dcm_[i + 1], t), slope * inv_step_};
+  return {i, x - static_cast<double>(i)};
+}
+
+PolarPoint AirfoilPolar::at(double alpha_rad) const {
+  const auto [i, t] = cell_of(alpha_rad);
+  return {hermite_unit(cl_[i], cl_[i + 1], dcl_[i], dcl_[i + 1], t),
+          hermite_unit(cd_[i], cd_[i + 1], dcd_[i], dcd_[i + 1], t),
+          hermite_unit(cm_[i], cm_[i + 1], dcm_[i], dcm_[i + 1], t)};
 }
 
 double AirfoilPolar::lift(double alpha_rad, double& slope_per_rad) const {
-  double a = alpha_rad;
-  if (a < -kPi || a >= kPi) a -= 2.0 * kPi * std::floor((a + kPi) / (2.0 * kPi));
-  const double x = (a + kPi) * inv_step_;
-  auto i = static_cast<std::size_t>(x);
-  if (i >= cl_.size() - 1) i = cl_.size() - 2;
-  const double t = x - static_cast<double>(i);
-  const double t2 = t * t;
-  slope_per_rad = ((6.0 * t2 - 6.0 * t) * (cl_[i] - cl_[i + 1]) + (3.0 * t2 - 4.0 * t + 1.0) * dcl_[i] +
-                   (3.0 * t2 - 2.0 * t) * dcl_[i + 1]) *
-                  inv_step_;
-  return cell(cl_[i], cl_[i + 1], dcl_[i], dcl_[i + 1], t);
+  const auto [i, t] = cell_of(alpha_rad);
+  slope_per_rad = hermite_unit_slope(cl_[i], cl_[i + 1], dcl_[i], dcl_[i + 1], t) * inv_step_;
+  return hermite_unit(cl_[i], cl_[i + 1], dcl_[i], dcl_[i + 1], t);
 }
 
 AirfoilPolar load_airfoil_polar(const std::string& path) {

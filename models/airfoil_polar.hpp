@@ -5,6 +5,7 @@
 // cubic (PCHIP) interpolant, so that a lookup is one index computation and one cubic Hermite blend
 // (no search in the hot loop). The coefficients are C1 in alpha: a kink at every table node would
 // make the integrator restart its order each time a strip's angle crosses one.
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -14,7 +15,6 @@ struct PolarPoint {
   double cl;
   double cd;
   double cm;
-  double dcl_dalpha;  // slope of c_l [1/rad], for the induced-angle Newton step
 };
 
 class AirfoilPolar {
@@ -38,6 +38,12 @@ public:
   [[nodiscard]] const std::string& name() const { return name_; }
 
 private:
+  struct Cell {
+    std::size_t index;
+    double t;  // position in the cell, [0, 1)
+  };
+  [[nodiscard]] Cell cell_of(double alpha_rad) const noexcept;
+
   std::string name_;
   double step_rad_;
   double inv_step_;

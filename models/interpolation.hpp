@@ -74,17 +74,26 @@ inline std::vector<double> pchip_slopes(std::span<const double> xs, std::span<co
   return d;
 }
 
+// The cubic Hermite on a unit cell: values y0, y1 and slopes m0, m1 per cell width, at t in [0, 1],
+// and its derivative d/dt.
+inline double hermite_unit(double y0, double y1, double m0, double m1, double t) noexcept {
+  const double t2 = t * t;
+  const double t3 = t2 * t;
+  return (2.0 * t3 - 3.0 * t2 + 1.0) * y0 + (t3 - 2.0 * t2 + t) * m0 + (3.0 * t2 - 2.0 * t3) * y1 +
+         (t3 - t2) * m1;
+}
+inline double hermite_unit_slope(double y0, double y1, double m0, double m1, double t) noexcept {
+  const double t2 = t * t;
+  return (6.0 * t2 - 6.0 * t) * (y0 - y1) + (3.0 * t2 - 4.0 * t + 1.0) * m0 + (3.0 * t2 - 2.0 * t) * m1;
+}
+
 // Cubic Hermite value on segment s of (xs, ys) with node slopes ds; the weight is clamped to
 // [0, 1] by the caller when end values are to be held.
 inline double hermite(std::span<const double> xs, std::span<const double> ys,
                       std::span<const double> ds, Segment s) noexcept {
   const std::size_t i = s.index;
   const double h = xs[i + 1] - xs[i];
-  const double t = s.weight;
-  const double t2 = t * t;
-  const double t3 = t2 * t;
-  return (2.0 * t3 - 3.0 * t2 + 1.0) * ys[i] + (t3 - 2.0 * t2 + t) * h * ds[i] +
-         (-2.0 * t3 + 3.0 * t2) * ys[i + 1] + (t3 - t2) * h * ds[i + 1];
+  return hermite_unit(ys[i], ys[i + 1], h * ds[i], h * ds[i + 1], s.weight);
 }
 
 // Derivative dy/dx of the same cubic.
@@ -92,10 +101,7 @@ inline double hermite_slope(std::span<const double> xs, std::span<const double> 
                             std::span<const double> ds, Segment s) noexcept {
   const std::size_t i = s.index;
   const double h = xs[i + 1] - xs[i];
-  const double t = s.weight;
-  const double t2 = t * t;
-  return ((6.0 * t2 - 6.0 * t) * (ys[i] - ys[i + 1]) / h + (3.0 * t2 - 4.0 * t + 1.0) * ds[i] +
-          (3.0 * t2 - 2.0 * t) * ds[i + 1]);
+  return hermite_unit_slope(ys[i], ys[i + 1], h * ds[i], h * ds[i + 1], s.weight) / h;
 }
 
 // Throws InputError naming `file` and `column` unless xs has at least `min_points` finite,

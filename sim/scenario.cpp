@@ -128,13 +128,17 @@ Scenario load_scenario_with(const std::string& path, const Overrides& scenario_o
   return s;
 }
 
-Scenario load_scenario(const std::string& path, const Overrides& overrides) {
+void check_override_documents(const Overrides& overrides) {
   for (const auto& o : overrides) {
     const auto head = o.path.substr(0, o.path.find('.'));
     if (head != "scenario" && head != "aircraft" && head != "fcs")
       throw InputError("--set", o.path, o.value,
                        "a path starting with scenario., aircraft. or fcs.");
   }
+}
+
+Scenario load_scenario(const std::string& path, const Overrides& overrides) {
+  check_override_documents(overrides);
   YAML::Node root = load_yaml_file(path);
   const Overrides own = overrides_with_prefix(overrides, "scenario");
   apply_overrides(root, own, path);

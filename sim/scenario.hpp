@@ -72,6 +72,9 @@ struct Scenario {
   double max_airspeed_mps = 60.0;
 };
 
+// Throws InputError for an override whose path does not start with scenario., aircraft. or fcs.
+void check_override_documents(const Overrides& overrides);
+
 // Loads the scenario and the aircraft and laws it names, applying the overrides.
 Scenario load_scenario(const std::string& path, const Overrides& overrides = {});
 

@@ -59,11 +59,7 @@ std::shared_ptr<const fcs::ControlLaws> ScenarioCache::laws_for(const std::strin
 }
 
 Scenario ScenarioCache::load(const Overrides& overrides) {
-  for (const auto& o : overrides) {
-    const auto head = o.path.substr(0, o.path.find('.'));
-    if (head != "scenario" && head != "aircraft" && head != "fcs")
-      throw InputError("--set", o.path, o.value, "a path starting with scenario., aircraft. or fcs.");
-  }
+  check_override_documents(overrides);
   YAML::Node root = load_yaml_file(file_);
   const Overrides own = overrides_with_prefix(overrides, "scenario");
   apply_overrides(root, own, file_);
