@@ -12,3 +12,13 @@ endforeach()
 set_target_properties(hale PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 # hale study calls the plotting script of the source tree.
 target_compile_definitions(hale PRIVATE HALE_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")
+
+# hale-mpi: `hale mc` across MPI ranks (optional build, HALE_WITH_MPI).
+if(HALE_WITH_MPI)
+  add_executable(hale-mpi mpi/hale_mpi_main.cpp options.cpp takeoff_binding.cpp)
+  target_include_directories(hale-mpi PRIVATE ${HALE_SOURCE_DIR})
+  target_link_libraries(hale-mpi PRIVATE hale_options hale_common hale_montecarlo_mpi hale_sim
+                                         hale_fcs hale_models Boost::program_options
+                                         nlohmann_json::nlohmann_json)
+  set_target_properties(hale-mpi PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+endif()

@@ -86,13 +86,15 @@ void print_outcome(const CampaignOutcome& r, const std::string& out_dir, std::os
 
 }  // namespace
 
-int run_campaign_command(const CampaignOptions& o, const BindFunction& bind, std::ostream& out) {
+int run_campaign_command(const CampaignOptions& o, const BindFunction& bind, std::ostream& out,
+                         const CampaignExecution& execution) {
   if (o.campaign_file.empty()) throw InputError("--campaign", "", "", "a campaign file");
   const CampaignBinding binding = bind(scenario_file_of(o.campaign_file));
   Campaign campaign = load_campaign(o.campaign_file, binding.nominal);
   campaign.data_identity = binding.data_identity;
   apply_options(campaign, o);
 
+  if ((o.dry_run || o.only) && !execution.primary) return 0;
   if (o.dry_run) {
     std::filesystem::create_directories(o.out_dir);
     const std::string path = o.out_dir + "/samples.csv";
@@ -123,9 +125,13 @@ int run_campaign_command(const CampaignOptions& o, const BindFunction& bind, std
   engine.out_dir = o.out_dir;
   engine.threads = o.threads;
   engine.resume = o.resume;
-  engine.progress = Progress::mode_for(o.quiet, STDERR_FILENO);
+  engine.progress = Progress::mode_for(o.quiet || !execution.primary, STDERR_FILENO);
   engine.stop = &InterruptGuard::flag();
-  const CampaignOutcome outcome = run_campaign(campaign, binding.run, engine);
+  const CampaignOutcome outcome = execution.run(campaign, binding.run, engine);
+  if (!execution.primary) {
+    if (outcome.state == CampaignState::kInterrupted) return kExitInterrupted;
+    return outcome.state == CampaignState::kComplete ? 0 : 1;
+  }
   switch (outcome.state) {
     case CampaignState::kReferenceFailed:
       std::cerr << "mc: " << outcome.reason << "\n";

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "montecarlo/campaign.hpp"
+#include "montecarlo/engine.hpp"
 #include "montecarlo/run_interface.hpp"
 
 namespace hale::mc {
@@ -57,10 +58,18 @@ struct CampaignBinding {
 };
 using BindFunction = std::function<CampaignBinding(const std::string& scenario_file)>;
 
+// How the campaign is executed: run_campaign on this machine, or run_campaign_mpi across ranks.
+struct CampaignExecution {
+  std::function<CampaignOutcome(const Campaign&, const RunFunction&, const EngineOptions&)> run =
+      run_campaign;
+  bool primary = true;  // this process prints and writes (false on MPI ranks other than 0)
+};
+
 // Runs the command and returns its exit code: 0 done, 1 the reference run failed, 130
 // interrupted (records on disk, continue with --resume). Bad input throws InputError (exit 2).
-// --dry-run writes out_dir/samples.csv; --only I prints run I's record as JSON on `out`.
+// --dry-run writes out_dir/samples.csv; --only I prints run I's record as JSON on `out`; both
+// happen on the primary process only.
 int run_campaign_command(const CampaignOptions& options, const BindFunction& bind,
-                         std::ostream& out);
+                         std::ostream& out, const CampaignExecution& execution = {});
 
 }  // namespace hale::mc
