@@ -6,7 +6,13 @@
 
 namespace hale::study {
 
-StudyConfig load_study_config(const std::string& path, const Overrides& overrides) {
+StudyConfig load_study_config(const std::string& path, const Overrides& all_overrides) {
+  Overrides overrides, model;
+  for (const auto& o : all_overrides) {
+    const bool is_model = o.path.starts_with("aircraft.") || o.path.starts_with("fcs.") ||
+                          o.path.starts_with("scenario.");
+    (is_model ? model : overrides).push_back(o);
+  }
   YAML::Node root = load_yaml_file(path);
   apply_overrides(root, overrides, path);
   const YamlMap top(root, path);
@@ -15,7 +21,9 @@ StudyConfig load_study_config(const std::string& path, const Overrides& override
   c.file = path;
   std::ostringstream text;
   text << root;
+  for (const auto& o : model) text << "\n# model override: " << o.path << "=" << o.value;
   c.text = text.str();
+  c.model_overrides = model;
   c.name = top.text("name", "study");
   c.scenario_file = top.file_path("scenario");
   c.campaign_file = top.file_path("campaign");

@@ -36,9 +36,14 @@ struct StudyConfig {
   std::optional<long> runs;
   double replay_tolerance = 0.15;
   nlohmann::json paper;  // name -> number or text, for the report
+  // Overrides of the aircraft, the laws or the scenario (paths starting with aircraft., fcs. or
+  // scenario.), applied in every step: the nominal run, the linearisation, the replay and every
+  // Monte-Carlo run. For checking a changed law: --set fcs.pitch.k_theta=1.2.
+  Overrides model_overrides;
 };
 
-// Reads and validates the file; `overrides` replace values by path ("monte_carlo.runs=40").
+// Reads and validates the file; `overrides` replace values by path ("monte_carlo.runs=40"); those
+// of the aircraft, laws or scenario become model_overrides.
 StudyConfig load_study_config(const std::string& path, const Overrides& overrides = {});
 
 }  // namespace hale::study

@@ -178,6 +178,11 @@ void write_report(const StudyConfig& c, const json& done, const json& claims, co
   for (const json& cl : claims) all = all && cl["holds"].get<bool>();
   r << (all ? "**All claims hold.**" : "**A CLAIM FAILS** (see Claims).") << "\n\n";
   r << "Study file `" << c.file << "`, scenario `" << c.scenario_file << "`, campaign `" << c.campaign_file << "`.\n\n";
+  if (!c.model_overrides.empty()) {
+    r << "Model overrides in every step:";
+    for (const auto& o : c.model_overrides) r << " `" << o.path << "=" << o.value << "`";
+    r << ".\n\n";
+  }
 
   r << "## Results beside the reference paper\n\n| quantity | paper | this study |\n|---|---|---|\n";
   const json nominal = done.value("1-nominal", json::object());

@@ -37,6 +37,13 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 // The nominal takeoff of the study: the scenario without wind and without sensor noise.
 const Overrides kNominal = {{"scenario.wind.enabled", "false"}, {"scenario.sensors.noise", "false"}};
 
+// The study's model overrides followed by `extra` (which win).
+Overrides with_model(const StudyConfig& c, const Overrides& extra = {}) {
+  Overrides all = c.model_overrides;
+  all.insert(all.end(), extra.begin(), extra.end());
+  return all;
+}
+
 double final_value(const sim::SimulationResult& r, const std::string& channel) {
   const int k = r.channel(channel);
   if (k < 0 || r.history.rows() == 0) return std::nan("");
@@ -153,7 +160,7 @@ double disk_phase_margin_deg(double b) { return 2.0 * std::atan(b) * 180.0 / std
 
 json step_nominal(const StudyConfig& c, const StepContext& x) {
   const auto t0 = std::chrono::steady_clock::now();
-  const sim::Scenario sc = sim::load_scenario(c.scenario_file, kNominal);
+  const sim::Scenario sc = sim::load_scenario(c.scenario_file, with_model(c, kNominal));
   const sim::SimulationResult r = sim::simulate(sc);
   sim::write_simulation_outputs(r, sc, x.dir);
   json j;
@@ -173,7 +180,7 @@ json step_nominal(const StudyConfig& c, const StepContext& x) {
 
 json step_linearize(const StudyConfig& c, const StepContext& x) {
   const auto t0 = std::chrono::steady_clock::now();
-  const sim::Scenario sc = sim::load_scenario(c.scenario_file);
+  const sim::Scenario sc = sim::load_scenario(c.scenario_file, with_model(c));
   linearize::TakeoffAnalysisSettings s;
   s.grid_s = c.grid_s;
   s.order = c.order;
@@ -335,8 +342,9 @@ json step_worst_case(const StudyConfig& c, const StepContext& x) {
     }
     const std::string wind_file = x.dir + "/wind_" + tag + ".csv";
     write_csv_file(wind_file, {"time_s", channel}, table);
-    sim::Scenario sc = sim::load_scenario(c.scenario_file, {{"scenario.wind.enabled", "true"},
-                                                            {"scenario.sensors.noise", "false"}});
+    sim::Scenario sc = sim::load_scenario(
+        c.scenario_file,
+        with_model(c, {{"scenario.wind.enabled", "true"}, {"scenario.sensors.noise", "false"}}));
     sc.wind.gust.reset();
     sc.wind.turbulence.reset();
     sc.wind.series = models::load_wind_series(wind_file);
@@ -371,6 +379,7 @@ json step_montecarlo(const StudyConfig& c, const StepContext& x) {
   const json& design = (*x.done)["3-bounds"]["design"];
   if (!design["bound_m"].is_null()) o.bound = design["bound_m"].get<double>();
   o.quiet = x.quiet;
+  for (const auto& m : c.model_overrides) o.set.push_back(m.path + "=" + m.value);
   std::ostringstream out;
   const int code = mc::run_campaign_command(o, cli::bind_takeoff, out);
   json j;
