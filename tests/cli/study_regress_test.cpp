@@ -71,8 +71,11 @@ TEST(StudyRegress, RerunPassesAndChangedLawIsReported) {
   const CliResult lenient = run_hale("regress --baseline " + base + " --run " + changed + " --tolerance " + tol + "/t.yaml");
   EXPECT_EQ(lenient.output.find("REGRESSION (better)"), std::string::npos) << lenient.output;
   std::istringstream lenient_lines(lenient.output);
-  while (std::getline(lenient_lines, line))  // what fails leniently fails strictly too
-    if (line.find("REGRESSION") != std::string::npos) EXPECT_NE(diff.output.find(line), std::string::npos) << line;
+  while (std::getline(lenient_lines, line)) {  // what fails leniently fails strictly too
+    if (line.find("REGRESSION") != std::string::npos) {
+      EXPECT_NE(diff.output.find(line), std::string::npos) << line;
+    }
+  }
 }
 
 TEST(StudyRegress, BadInputExitsWithTwo) {
