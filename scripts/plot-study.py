@@ -103,6 +103,24 @@ def main(study):
     eb = [0.0] + [r["bound_m"] for r in hz["records"] if r["feasible"]]
     ax.plot(et, eb, "o-", color="red", label=f"IQC envelope (b = {hz['b']:g})")
     ax.plot(et, [-v for v in eb], "o-", color="red")
+    cover = hz.get("cover", {})
+    if cover.get("dispersed") and cover.get("ok"):
+        # The envelope that covers the dispersed trajectory value: the largest bound about the
+        # trajectories plus the nonlinear trajectory term, on the term's time grid.
+        term = read_csv(os.path.join(study, "4-horizons", "trajectory_term.csv"))
+        ct = [hz["release_s"]] + [r["final_time_s"] for r in cover["records"]]
+        cb = [0.0] + [r["bound_m"] if r["feasible"] else float("inf") for r in cover["records"]]
+        tt = [x for x in term["time_s"] if x >= hz["release_s"]]
+        env = []
+        for x, d in zip(term["time_s"], term["max_abs_dev_altitude_m"]):
+            if x < hz["release_s"]:
+                continue
+            k = next((i for i in range(1, len(ct)) if x <= ct[i]), None)
+            b = cb[-1] if k is None else cb[k - 1] + (cb[k] - cb[k - 1]) * (x - ct[k - 1]) / (ct[k] - ct[k - 1])
+            env.append(b + d)
+        label = f"envelope covering {cover['key'].split('.')[-1]} in [{cover['low']:g}, {cover['high']:g}]"
+        ax.plot(tt, env, "--", color="darkred", label=label)
+        ax.plot(tt, [-v for v in env], "--", color="darkred")
     ax.set_xlabel("time [s]")
     ax.set_ylabel("dh(t) [m]")
     ax.set_title("Fig. 9b: Monte-Carlo dh(t) and the worst-case envelope")

@@ -35,7 +35,8 @@ StudyConfig load_study_config(const std::string& path, const Overrides& all_over
     c.grid_s = l.number_in("grid_s", 1e-3, 1.0, c.grid_s);
   }
   const YamlMap q = top.map("iqc");
-  q.allow_only({"threads", "design_bound", "bound_sweep", "horizons_s", "horizon_bound", "replay_bound"});
+  q.allow_only({"threads", "design_bound", "bound_sweep", "horizons_s", "horizon_bound", "replay_bound",
+                "trajectory_cover"});
   c.threads = q.integer("threads", 0);
   if (c.threads < 0) q.fail("threads", std::to_string(c.threads), "0 (all cores) or a count");
   c.design_bound = q.number_in("design_bound", 1e-6, 0.999);
@@ -51,6 +52,14 @@ StudyConfig load_study_config(const std::string& path, const Overrides& all_over
     if (!(c.horizons_s[i] > 0.0) || (i > 0 && !(c.horizons_s[i] > c.horizons_s[i - 1])))
       q.fail("horizons_s", std::to_string(c.horizons_s[i]), "increasing times > 0 s after release");
   c.horizon_bound = q.number_in("horizon_bound", 0.0, 0.999, c.design_bound);
+  if (q.has("trajectory_cover")) {
+    const YamlMap tc = q.map("trajectory_cover");
+    tc.allow_only({"key", "samples"});
+    c.trajectory_cover = tc.text("key");
+    if (c.trajectory_cover == "none") c.trajectory_cover.clear();
+    c.trajectory_samples = tc.integer("samples", c.trajectory_samples);
+    if (c.trajectory_samples < 2) tc.fail("samples", std::to_string(c.trajectory_samples), "an integer >= 2");
+  }
   c.replay_bound = q.number_in("replay_bound", 0.0, 0.999, 0.001);
   if (top.has("monte_carlo")) {
     const YamlMap m = top.map("monte_carlo");

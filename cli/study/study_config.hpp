@@ -32,6 +32,12 @@ struct StudyConfig {
   BoundSweep sweep;
   std::vector<double> horizons_s;
   double horizon_bound = 0.51;
+  // A value the campaign disperses that changes the trajectory itself (the take-off airspeed),
+  // which the analysis about the nominal trajectory does not cover: the envelope adds the bounds
+  // about the trajectories at the ends of its range and the nonlinear trajectory difference
+  // (docs/study.md, The envelope and the trajectory dispersion). Empty: the nominal envelope only.
+  std::string trajectory_cover = "scenario.initial.veas_mps";
+  int trajectory_samples = 21;  // nonlinear runs across the range for the trajectory term
   double replay_bound = 0.001;
   std::optional<long> runs;
   double replay_tolerance = 0.15;

@@ -164,6 +164,12 @@ std::vector<StudyComparison> compare_studies(const StudyDocument& base, const St
         std::isinf(ib) && std::isinf(ir) ? 0.0 : tol.b_absolute, Direction::kLowerIsWorse);
   compare_list(c, base, run, bounds + "/sweep", "b", "b", "", tol);
   compare_list(c, base, run, "/steps/4-horizons/records", "horizon_s", "T - t0", " s", tol);
+  const std::string cover = "/steps/4-horizons/cover";
+  if (base.study.contains(json::json_pointer(cover + "/records"))) {
+    compare_list(c, base, run, cover + "/records", "horizon_s", "T - t0", " s, covered", tol);
+    c.add_at("trajectory term, largest (m)", cover + "/term/max_m", tol.deviation_m, tol.deviation_relative,
+             Direction::kHigherIsWorse);
+  }
 
   const std::string wc = "/steps/5-worst-case";
   c.add_at("worst-case bound at the replay b (m)", wc + "/bound_m", 0.0, tol.bound_relative,

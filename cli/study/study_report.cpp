@@ -65,6 +65,14 @@ double envelope_at(const json& horizons, double t) {
   return b_prev;
 }
 
+// Linear interpolation of (x, y) at xi, held outside.
+double interpolate(const Eigen::VectorXd& x, const Eigen::VectorXd& y, double xi) {
+  if (xi <= x(0)) return y(0);
+  for (Eigen::Index k = 1; k < x.size(); ++k)
+    if (xi <= x(k)) return y(k - 1) + (y(k) - y(k - 1)) * (xi - x(k - 1)) / (x(k) - x(k - 1));
+  return y(x.size() - 1);
+}
+
 }  // namespace
 
 json check_claims(const StudyConfig& c, const json& done, const std::string& study_dir) {
@@ -90,38 +98,63 @@ json check_claims(const StudyConfig& c, const json& done, const std::string& stu
                                  std::to_string(failed) + " runs failed"));
     }
   }
-  // 2. Every Monte-Carlo dh(t) lies inside the envelope.
+  // 2. Every Monte-Carlo dh(t) lies inside the envelope (with the trajectory cover if the study
+  // has one: the largest bound about the trajectories plus the trajectory term).
   {
     const std::string s = "every Monte-Carlo dh(t) lies inside the envelope of the bounds over horizons";
-    if (!have_mc || !step_ok(done, "4-horizons")) {
+    const json hz = step_ok(done, "4-horizons") ? done["4-horizons"] : json();
+    const json cover = hz.is_object() ? hz.value("cover", json()) : json();
+    const bool covered = cover.is_object() && cover.value("dispersed", false);
+    if (!have_mc || !hz.is_object()) {
       claims.push_back(claim("mc_within_envelope", s, false, "not checked: the campaign or the horizons are missing"));
+    } else if (covered && !cover["ok"].get<bool>()) {
+      claims.push_back(claim("mc_within_envelope", s, false,
+                             "not checked: the trajectory cover failed (" + cover["reason"].get<std::string>() + ")"));
     } else {
-      const json& hz = done["4-horizons"];
       const CsvTable env = read_csv(study_dir + "/6-montecarlo/envelope.csv");
       const Eigen::VectorXd t = env.col("time_s", "envelope.csv");
       const Eigen::VectorXd lo = env.col("dev_altitude_m_min", "envelope.csv");
       const Eigen::VectorXd hi = env.col("dev_altitude_m_max", "envelope.csv");
       const double release = hz["release_s"];
-      double worst_ratio = 0.0;
-      double worst_t = release;
-      double worst_dev = 0.0;
+      const json cover_hz = covered ? json{{"release_s", release}, {"records", cover["records"]}} : json();
+      Eigen::VectorXd term_t, term;
+      if (covered) {
+        const CsvTable tt = read_csv(study_dir + "/4-horizons/trajectory_term.csv");
+        term_t = tt.col("time_s", "trajectory_term.csv");
+        term = tt.col("max_abs_dev_altitude_m", "trajectory_term.csv");
+      }
+      const auto envelope = [&](double time) {
+        if (!covered) return envelope_at(hz, time);
+        return envelope_at(cover_hz, time) + interpolate(term_t, term, time);
+      };
+      double worst_ratio = 0.0, worst_t = release, worst_dev = 0.0;
+      double nominal_ratio = 0.0, nominal_t = release;  // the nominal envelope alone
       bool holds = true;
       for (Eigen::Index i = 0; i < t.size(); ++i) {
         if (t(i) <= release) continue;
         const double dev = std::max(std::abs(lo(i)), std::abs(hi(i)));
-        const double e = envelope_at(hz, t(i));
+        const double e = envelope(t(i));
         const double ratio = e > 0.0 ? dev / e : (dev > 0.0 ? INFINITY : 0.0);
         if (ratio > worst_ratio) {
           worst_ratio = ratio;
           worst_t = t(i);
           worst_dev = dev;
         }
+        const double en = envelope_at(hz, t(i));
+        const double rn = en > 0.0 ? dev / en : (dev > 0.0 ? INFINITY : 0.0);
+        if (rn > nominal_ratio) {
+          nominal_ratio = rn;
+          nominal_t = t(i);
+        }
         if (dev > e) holds = false;
       }
-      claims.push_back(claim("mc_within_envelope", s, holds,
-                             "largest |dh(t)| / envelope(t) = " + num(worst_ratio) + " at t = " + num(worst_t) +
-                                 " s (|dh| " + num(worst_dev) + " m, envelope " +
-                                 num(envelope_at(hz, worst_t)) + " m)"));
+      std::string detail = "largest |dh(t)| / envelope(t) = " + num(worst_ratio) + " at t = " + num(worst_t) +
+                           " s (|dh| " + num(worst_dev) + " m, envelope " + num(envelope(worst_t)) + " m)";
+      if (covered)
+        detail += "; the envelope covers " + cover["key"].get<std::string>() + " in [" + num(cover["low"]) + ", " +
+                  num(cover["high"]) + "]; the nominal envelope alone: largest ratio " + num(nominal_ratio) +
+                  " at t = " + num(nominal_t) + " s";
+      claims.push_back(claim("mc_within_envelope", s, holds, detail));
     }
   }
   // 3. The worst-case replay is within the tolerance of the linear bound at a small b.
@@ -245,7 +278,7 @@ void write_report(const StudyConfig& c, const json& done, const json& claims, co
       {"1-nominal", "timeseries.csv, summary.json"},
       {"2-linearize", "plant.mat, analysis.mat, problem.yaml, summary.json"},
       {"3-bounds", "sweep.csv, step.json"},
-      {"4-horizons", "horizons.csv, step.json"},
+      {"4-horizons", "horizons.csv, horizons_cover.csv, trajectory_term.csv, trajectory_low/, trajectory_high/, step.json"},
       {"5-worst-case", "wind_plus.csv, wind_minus.csv, replay_plus/, replay_minus/"},
       {"6-montecarlo", "records.csv, records.jsonl, cdf.csv, envelope.csv, summary.json"}};
   for (const auto& [name, outputs] : steps)
@@ -255,6 +288,19 @@ void write_report(const StudyConfig& c, const json& done, const json& claims, co
   if (done.contains("4-horizons")) {
     r << "\n## Bounds over horizons (b = " << num(done["4-horizons"]["b"]) << ")\n\n| T after release [s] | bound [m] |\n|---|---|\n";
     for (const json& h : done["4-horizons"]["records"]) r << "| " << num(h["horizon_s"]) << " | " << num(h["bound_m"]) << " |\n";
+    const json cover = done["4-horizons"].value("cover", json());
+    if (cover.is_object() && cover.value("dispersed", false) && cover.value("ok", false)) {
+      r << "\nThe envelope covering the campaign's `" << cover["key"].get<std::string>() << "` in ["
+        << num(cover["low"]) << ", " << num(cover["high"])
+        << "]: the largest bound about the three trajectories plus the largest nonlinear trajectory difference ("
+        << num(cover["term"]["max_m"]) << " m at most; `4-horizons/trajectory_term.csv`).\n\n"
+        << "| T after release [s] | bound, low end [m] | bound, high end [m] | largest [m] |\n|---|---|---|---|\n";
+      const json& lo = cover["trajectories"][0]["records"];
+      const json& hi = cover["trajectories"][1]["records"];
+      for (std::size_t i = 0; i < cover["records"].size(); ++i)
+        r << "| " << num(cover["records"][i]["horizon_s"]) << " | " << num(lo[i]["bound_m"]) << " | "
+          << num(hi[i]["bound_m"]) << " | " << num(cover["records"][i]["bound_m"]) << " |\n";
+    }
   }
   if (bounds.contains("sweep")) {
     r << "\n## Sweep over b (Fig. 7)\n\n| b | gain / phase margin | feasible | bound [m] | seconds |\n|---|---|---|---|---|\n";

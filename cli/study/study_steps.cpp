@@ -20,6 +20,7 @@
 #include "iqc/problem_file.hpp"
 #include "linearize/takeoff_analysis.hpp"
 #include "models/wind_series.hpp"
+#include "montecarlo/campaign.hpp"
 #include "montecarlo/command.hpp"
 #include "sim/result_io.hpp"
 #include "sim/scenario.hpp"
@@ -281,9 +282,8 @@ json step_bounds(const StudyConfig& c, const StepContext& x) {
   return j;
 }
 
-json step_horizons(const StudyConfig& c, const StepContext& x) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const iqc::AnalysisProblem p = load_analysis_problem(x);
+// Bounds at c.horizon_bound for the final times release + T of the study.
+json horizon_records(const StudyConfig& c, const StepContext& x, const iqc::AnalysisProblem& p) {
   std::vector<std::pair<double, double>> cases;
   for (double T : c.horizons_s) cases.emplace_back(c.horizon_bound, p.horizon.t0_s + T);
   json records = json::array();
@@ -293,11 +293,146 @@ json step_horizons(const StudyConfig& c, const StepContext& x) {
     r["horizon_s"] = c.horizons_s[i];
     records.push_back(r);
   }
+  return records;
+}
+
+// The range [lo, hi] of the value the campaign disperses under `key`; false if it does not
+// disperse it. An unbounded dispersion cannot be covered (InputError).
+bool dispersed_range(const StudyConfig& c, const std::string& key, double& lo, double& hi) {
+  const mc::Campaign campaign = mc::load_campaign(c.campaign_file, cli::bind_takeoff(c.scenario_file).nominal);
+  for (const mc::Dispersion& d : campaign.dispersions) {
+    if (d.key != key) continue;
+    switch (d.distribution) {
+      case mc::Distribution::kUniform:
+      case mc::Distribution::kTruncatedNormal:
+        lo = std::min(d.to_value(d.min), d.to_value(d.max));
+        hi = std::max(d.to_value(d.min), d.to_value(d.max));
+        return true;
+      case mc::Distribution::kDiscrete:
+        lo = hi = d.to_value(d.values.front());
+        for (double v : d.values) {
+          lo = std::min(lo, d.to_value(v));
+          hi = std::max(hi, d.to_value(v));
+        }
+        return true;
+      case mc::Distribution::kFixed:
+        lo = hi = d.to_value(d.value);
+        return true;
+      case mc::Distribution::kNormal:
+        throw InputError(c.file, "iqc.trajectory_cover.key", key,
+                         "a key the campaign disperses over a bounded range (" + c.campaign_file +
+                             " draws it from an unbounded normal)");
+    }
+  }
+  return false;
+}
+
+std::string number_text(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
+// The trajectory term: the largest |h(t; value) - h(t; nominal)| of the nominal takeoff over
+// `samples` values across [lo, hi] (nonlinear runs, no wind), on the output grid.
+json trajectory_term(const StudyConfig& c, const std::string& key, double lo, double hi,
+                     const std::string& file) {
+  const sim::SimulationResult nominal = sim::simulate(sim::load_scenario(c.scenario_file, with_model(c, kNominal)));
+  const int ch = nominal.channel("altitude_m");
+  const int tc = nominal.channel("time_s");
+  HALE_DEMAND(ch >= 0 && tc >= 0, "the simulation records time_s and altitude_m");
+  const Eigen::Index n = nominal.history.rows();
+  Eigen::MatrixXd table = Eigen::MatrixXd::Zero(n, 4);  // time, max |dh|, dh at lo, dh at hi
+  table.col(0) = nominal.history.col(tc);
+  json runs = json::array();
+  for (int k = 0; k < c.trajectory_samples; ++k) {
+    const double v = lo + (hi - lo) * k / (c.trajectory_samples - 1);
+    Overrides o = kNominal;
+    o.push_back({key, number_text(v)});
+    const sim::SimulationResult r = sim::simulate(sim::load_scenario(c.scenario_file, with_model(c, o)));
+    runs.push_back({{"value", v}, {"status", sim::to_string(r.status)}, {"reason", r.reason}});
+    if (r.status != sim::RunStatus::kOk || r.history.rows() != n)
+      return {{"ok", false}, {"reason", "the nominal takeoff at " + key + " = " + number_text(v) + ": " +
+                                            sim::to_string(r.status) + " " + r.reason}};
+    const Eigen::VectorXd dh = r.history.col(ch) - nominal.history.col(ch);
+    table.col(1) = table.col(1).cwiseMax(dh.cwiseAbs());
+    if (k == 0) table.col(2) = dh;
+    if (k == c.trajectory_samples - 1) table.col(3) = dh;
+  }
+  write_csv_file(file, {"time_s", "max_abs_dev_altitude_m", "dev_altitude_m_at_low", "dev_altitude_m_at_high"}, table);
+  return {{"ok", true}, {"reason", ""}, {"runs", runs}, {"max_m", table.col(1).maxCoeff()}};
+}
+
+// The envelope's cover of a dispersed trajectory value (c.trajectory_cover): the bounds over the
+// horizons about the trajectories at both ends of the campaign's range, and the trajectory term.
+json trajectory_cover(const StudyConfig& c, const StepContext& x, const iqc::AnalysisProblem& p,
+                      const json& nominal_records) {
+  const std::string& key = c.trajectory_cover;
+  double lo = 0.0, hi = 0.0;
+  if (!dispersed_range(c, key, lo, hi)) return {{"key", key}, {"dispersed", false}};
+  json cover = {{"key", key}, {"dispersed", true}, {"low", lo}, {"high", hi}, {"ok", true}, {"reason", ""}};
+  cover["term"] = trajectory_term(c, key, lo, hi, x.dir + "/trajectory_term.csv");
+  if (!cover["term"]["ok"].get<bool>()) {
+    cover["ok"] = false;
+    cover["reason"] = cover["term"]["reason"];
+    return cover;
+  }
+  // The analysis about the trajectory at each end, as the linearisation step does it.
+  json trajectories = json::array();
+  json combined = nominal_records;  // the largest bound of each horizon
+  for (const auto& [tag, value] : {std::pair{"low", lo}, std::pair{"high", hi}}) {
+    *x.log << "    trajectory at " << key << " = " << value << ":\n" << std::flush;
+    const sim::Scenario sc = sim::load_scenario(c.scenario_file, with_model(c, {{key, number_text(value)}}));
+    linearize::TakeoffAnalysisSettings s;
+    s.grid_s = c.grid_s;
+    s.order = c.order;
+    s.bound = c.horizon_bound;
+    s.wind.campaign_file = c.campaign_file;
+    const linearize::TakeoffAnalysis a = linearize::analyse_takeoff(sc, s);
+    if (!a.ok) {
+      cover["ok"] = false;
+      cover["reason"] = "linearisation at " + key + " = " + number_text(value) + ": " + a.reason;
+      return cover;
+    }
+    const std::string dir = x.dir + "/trajectory_" + tag;
+    linearize::write_takeoff_analysis(a, s, dir);
+    iqc::AnalysisProblem pk = iqc::load_problem(dir + "/problem.yaml").problem;
+    pk.settings.optimizer.threads = p.settings.optimizer.threads;
+    HALE_DEMAND(std::abs(pk.horizon.t0_s - p.horizon.t0_s) < 1e-9, "the same release time");
+    const json records = horizon_records(c, x, pk);
+    for (std::size_t i = 0; i < records.size(); ++i) {
+      json& m = combined[i];
+      m["gamma"] = nullptr;  // a largest bound over problems, not one problem's gain
+      m["riccati_solves"] = m["riccati_solves"].get<long>() + records[i]["riccati_solves"].get<long>();
+      m["seconds"] = m["seconds"].get<double>() + records[i]["seconds"].get<double>();
+      if (!records[i]["feasible"].get<bool>()) {
+        m["feasible"] = false;
+        m["bound_m"] = nullptr;
+      } else if (m["feasible"].get<bool>()) {
+        m["bound_m"] = std::max(m["bound_m"].get<double>(), records[i]["bound_m"].get<double>());
+      }
+    }
+    trajectories.push_back({{"end", tag}, {"value", value}, {"records", records}});
+  }
+  cover["trajectories"] = trajectories;
+  cover["records"] = combined;
+  return cover;
+}
+
+json step_horizons(const StudyConfig& c, const StepContext& x) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const iqc::AnalysisProblem p = load_analysis_problem(x);
+  const json records = horizon_records(c, x, p);
   write_records_csv(x.dir + "/horizons.csv", records);
   json j;
   j["b"] = c.horizon_bound;
   j["release_s"] = p.horizon.t0_s;
   j["records"] = records;
+  if (!c.trajectory_cover.empty()) {
+    j["cover"] = trajectory_cover(c, x, p, records);
+    if (j["cover"].contains("records")) write_records_csv(x.dir + "/horizons_cover.csv", j["cover"]["records"]);
+  }
   j["seconds"] = seconds_since(t0);
   return j;
 }

@@ -17,6 +17,11 @@ iqc:
   # Fig. 9b: bounds for final times release + T.
   horizons_s: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
   horizon_bound: 0.51
+  # The campaign's take-off airspeed changes the trajectory itself, which the analysis about the
+  # nominal trajectory does not cover: the envelope adds the bounds about the trajectories at the
+  # ends of its dispersion and the largest nonlinear trajectory difference over `samples` runs
+  # across it (docs/study.md). key: none for the nominal envelope alone (as the paper draws it).
+  trajectory_cover: {key: scenario.initial.veas_mps, samples: 21}
   # Fig. 8: the worst-case wind at a small bound, replayed in the nonlinear simulation.
   replay_bound: 0.001
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -68,16 +69,47 @@ TEST(Study, ReducedStudyHoldsItsClaimsAndWritesConsistentFigureData) {
   const json claims = read_json(dir + "/claims.json");
   ASSERT_EQ(claims.size(), 4u);
   for (const json& c : claims) EXPECT_TRUE(c["holds"].get<bool>()) << c.dump();
-  // The envelope claim recomputed from the two files it rests on: at every horizon time
-  // release + T, every run's |dh| (envelope.csv, min and max over the runs) is at most the bound.
+  // The envelope claim recomputed from the files it rests on: at every horizon time release + T,
+  // every run's |dh| (envelope.csv, min and max over the runs) is at most the largest bound about
+  // the three trajectories (horizons_cover.csv) plus the trajectory term at that time.
+  const auto term = read_rows(dir + "/4-horizons/trajectory_term.csv");
   {
     const auto env = read_rows(dir + "/6-montecarlo/envelope.csv");
-    const auto hz = read_rows(dir + "/4-horizons/horizons.csv");
-    for (const auto& h : hz)
+    const auto cover = read_rows(dir + "/4-horizons/horizons_cover.csv");
+    ASSERT_EQ(cover.size(), 5u);
+    int checked = 0;
+    for (const auto& h : cover)
       for (const auto& e : env)
         if (std::abs(e[0] - h[1]) < 1e-9) {
-          EXPECT_LE(std::max(std::abs(e[1]), std::abs(e[2])), h[4]) << "t = " << e[0];
+          const auto row = std::find_if(term.begin(), term.end(), [&](const auto& q) { return std::abs(q[0] - e[0]) < 1e-9; });
+          ASSERT_NE(row, term.end()) << "t = " << e[0];
+          EXPECT_LE(std::max(std::abs(e[1]), std::abs(e[2])), h[4] + (*row)[1]) << "t = " << e[0];
+          ++checked;
         }
+    EXPECT_EQ(checked, 5);
+  }
+  // The trajectory term against two independent runs of hale sim (no wind, no noise) at the low
+  // end of the campaign's take-off airspeed (9 m/s) and at the nominal: the term, a largest
+  // |dh| over 21 airspeeds that include the ends, is at least their difference at every time.
+  {
+    const std::string low = temp_dir("study_v9"), nominal = temp_dir("study_v10");
+    const std::string quiet = " --set scenario.wind.enabled=false --set scenario.sensors.noise=false";
+    ASSERT_EQ(run_hale("sim --scenario data/scenarios/takeoff.yaml" + quiet + " --set scenario.initial.veas_mps=9 --out " + low).exit_code, 0);
+    ASSERT_EQ(run_hale("sim --scenario data/scenarios/takeoff.yaml" + quiet + " --out " + nominal).exit_code, 0);
+    std::vector<std::string> head;
+    const auto a = read_rows(low + "/timeseries.csv", &head);
+    const auto b = read_rows(nominal + "/timeseries.csv");
+    const auto col = static_cast<std::size_t>(std::find(head.begin(), head.end(), "altitude_m") - head.begin());
+    ASSERT_LT(col, head.size());
+    ASSERT_EQ(a.size(), term.size());
+    double largest = 0.0;
+    for (std::size_t i = 0; i < term.size(); ++i) {
+      const double dh = a[i][col] - b[i][col];
+      EXPECT_NEAR(term[i][2], dh, 1e-9) << "t = " << term[i][0];  // the low end's own column
+      EXPECT_GE(term[i][1], std::abs(dh) - 1e-12) << "t = " << term[i][0];
+      largest = std::max(largest, std::abs(dh));
+    }
+    EXPECT_GT(largest, 0.1);  // the airspeed changes the trajectory by decimetres
   }
 
   const json study = read_json(dir + "/study.json");
@@ -154,6 +186,9 @@ TEST(Study, BadStudyFileNamesTheKey) {
   const CliResult h = run_hale("study --config " + config + " --out " + dir + " --set 'iqc.horizons_s=[5, 3]'");
   EXPECT_EQ(h.exit_code, 2) << h.output;
   EXPECT_NE(h.output.find("horizons_s"), std::string::npos) << h.output;
+  const CliResult s = run_hale("study --config " + config + " --out " + dir + " --set iqc.trajectory_cover.samples=1");
+  EXPECT_EQ(s.exit_code, 2) << s.output;
+  EXPECT_NE(s.output.find("iqc.trajectory_cover.samples"), std::string::npos) << s.output;
 }
 
 }  // namespace
