@@ -59,8 +59,10 @@ iqc::AnalysisProblem load_analysis_problem(const StepContext& x) {
 }
 
 // One robust bound at b (and final time tf_s if given) as a JSON record.
-json bound_record_quiet(iqc::AnalysisProblem p, double b, double tf_s, std::string& line) {
+json bound_record_quiet(iqc::AnalysisProblem p, double b, double tf_s, std::string& line,
+                        const json& seed = json()) {
   p.uncertainty.set_bound(b);
+  if (seed.is_array() && !seed.empty()) p.settings.seeds.insert(p.settings.seeds.begin(), seed.get<std::vector<double>>());
   if (tf_s > 0.0) {
     p.horizon.tf_s = tf_s;
     iqc::validate_horizon(p, "horizons_s");
@@ -76,6 +78,7 @@ json bound_record_quiet(iqc::AnalysisProblem p, double b, double tf_s, std::stri
   j["nominal_gamma"] = r.nominal_gamma;
   j["riccati_solves"] = r.riccati_solves;
   j["seconds"] = r.seconds;
+  j["theta"] = r.feasible ? json(r.theta) : json(nullptr);  // the multiplier, to seed neighbours
   j["gain_margin_db"] = disk_gain_margin_db(b);
   j["phase_margin_deg"] = disk_phase_margin_deg(b);
   std::ostringstream l;
@@ -97,11 +100,18 @@ json bound_record(const iqc::AnalysisProblem& p, double b, std::ostream& log, do
 // worker: the population of one analysis does not keep two cores busy (its bisections are
 // sequential), whole analyses do. Each analysis is deterministic for any thread count, so the
 // results do not depend on the schedule; they come back in the order of `cases`.
+// `seeds`, if given, holds one multiplier (search coordinates, or null) per case: the optimum of
+// a neighbouring problem, the first member of that analysis's population.
 std::vector<json> bound_records(const iqc::AnalysisProblem& p, const std::vector<std::pair<double, double>>& cases,
-                                int workers, std::ostream& log) {
+                                int workers, std::ostream& log, const std::vector<json>& seeds = {}) {
   std::vector<json> out(cases.size());
+  const auto seed_of = [&](std::size_t i) { return i < seeds.size() ? seeds[i] : json(); };
   if (workers <= 1 || cases.size() <= 1) {
-    for (std::size_t i = 0; i < cases.size(); ++i) out[i] = bound_record(p, cases[i].first, log, cases[i].second);
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+      std::string line;
+      out[i] = bound_record_quiet(p, cases[i].first, cases[i].second, line, seed_of(i));
+      log << line << std::flush;
+    }
     return out;
   }
   iqc::AnalysisProblem single = p;
@@ -115,7 +125,7 @@ std::vector<json> bound_records(const iqc::AnalysisProblem& p, const std::vector
       for (std::size_t i = next++; i < cases.size(); i = next++) {
         try {
           std::string line;
-          out[i] = bound_record_quiet(single, cases[i].first, cases[i].second, line);
+          out[i] = bound_record_quiet(single, cases[i].first, cases[i].second, line, seed_of(i));
           const std::lock_guard lock(log_mutex);
           log << line << std::flush;
         } catch (...) {
@@ -283,11 +293,17 @@ json step_bounds(const StudyConfig& c, const StepContext& x) {
 }
 
 // Bounds at c.horizon_bound for the final times release + T of the study.
-json horizon_records(const StudyConfig& c, const StepContext& x, const iqc::AnalysisProblem& p) {
+// `seeds`: the records of a neighbouring problem at the same horizons, whose multipliers start
+// these analyses (they then stop once they stall, docs/iqc.md).
+json horizon_records(const StudyConfig& c, const StepContext& x, const iqc::AnalysisProblem& p,
+                     const json& seeds = json()) {
   std::vector<std::pair<double, double>> cases;
   for (double T : c.horizons_s) cases.emplace_back(c.horizon_bound, p.horizon.t0_s + T);
+  std::vector<json> seed_list;
+  if (seeds.is_array())
+    for (const json& r : seeds) seed_list.push_back(r.value("theta", json()));
   json records = json::array();
-  const std::vector<json> found = bound_records(p, cases, worker_count(x), *x.log);
+  const std::vector<json> found = bound_records(p, cases, worker_count(x), *x.log, seed_list);
   for (std::size_t i = 0; i < found.size(); ++i) {
     json r = found[i];
     r["horizon_s"] = c.horizons_s[i];
@@ -400,7 +416,7 @@ json trajectory_cover(const StudyConfig& c, const StepContext& x, const iqc::Ana
     iqc::AnalysisProblem pk = iqc::load_problem(dir + "/problem.yaml").problem;
     pk.settings.optimizer.threads = p.settings.optimizer.threads;
     HALE_DEMAND(std::abs(pk.horizon.t0_s - p.horizon.t0_s) < 1e-9, "the same release time");
-    const json records = horizon_records(c, x, pk);
+    const json records = horizon_records(c, x, pk, nominal_records);
     for (std::size_t i = 0; i < records.size(); ++i) {
       json& m = combined[i];
       m["gamma"] = nullptr;  // a largest bound over problems, not one problem's gain
