@@ -45,6 +45,16 @@ Overrides with_model(const StudyConfig& c, const Overrides& extra = {}) {
   return all;
 }
 
+// The linearisation of the study (as hale linearize), its problem file written at bound b.
+linearize::TakeoffAnalysisSettings analysis_settings(const StudyConfig& c, double b) {
+  linearize::TakeoffAnalysisSettings s;
+  s.grid_s = c.grid_s;
+  s.order = c.order;
+  s.bound = b;
+  s.wind.campaign_file = c.campaign_file;
+  return s;
+}
+
 double final_value(const sim::SimulationResult& r, const std::string& channel) {
   const int k = r.channel(channel);
   if (k < 0 || r.history.rows() == 0) return std::nan("");
@@ -192,11 +202,7 @@ json step_nominal(const StudyConfig& c, const StepContext& x) {
 json step_linearize(const StudyConfig& c, const StepContext& x) {
   const auto t0 = std::chrono::steady_clock::now();
   const sim::Scenario sc = sim::load_scenario(c.scenario_file, with_model(c));
-  linearize::TakeoffAnalysisSettings s;
-  s.grid_s = c.grid_s;
-  s.order = c.order;
-  s.bound = c.design_bound;
-  s.wind.campaign_file = c.campaign_file;
+  const linearize::TakeoffAnalysisSettings s = analysis_settings(c, c.design_bound);
   const linearize::TakeoffAnalysis a = linearize::analyse_takeoff(sc, s);
   if (a.ok) linearize::write_takeoff_analysis(a, s, x.dir);
   json j;
@@ -400,11 +406,7 @@ json trajectory_cover(const StudyConfig& c, const StepContext& x, const iqc::Ana
   for (const auto& [tag, value] : {std::pair{"low", lo}, std::pair{"high", hi}}) {
     *x.log << "    trajectory at " << key << " = " << value << ":\n" << std::flush;
     const sim::Scenario sc = sim::load_scenario(c.scenario_file, with_model(c, {{key, number_text(value)}}));
-    linearize::TakeoffAnalysisSettings s;
-    s.grid_s = c.grid_s;
-    s.order = c.order;
-    s.bound = c.horizon_bound;
-    s.wind.campaign_file = c.campaign_file;
+    const linearize::TakeoffAnalysisSettings s = analysis_settings(c, c.horizon_bound);
     const linearize::TakeoffAnalysis a = linearize::analyse_takeoff(sc, s);
     if (!a.ok) {
       cover["ok"] = false;

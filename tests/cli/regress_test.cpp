@@ -4,6 +4,7 @@
 
 #include <sstream>
 
+#include "changed_gain.hpp"
 #include "cli_runner.hpp"
 #include "common/yaml_access.hpp"
 
@@ -12,15 +13,6 @@ namespace {
 
 const std::string kTakeoff = "--scenario data/scenarios/takeoff.yaml --set scenario.timeline.end_s=10";
 const std::string kTolerance = "--tolerance data/baselines/takeoff-nominal/tolerance.yaml";
-
-// The shipped attitude gain times 1.1: a change a regression check must see, whatever is shipped.
-std::string changed_gain() {
-  const double k = number_at_path(load_yaml_file("data/hale/fcs.yaml"), "pitch.k_theta", "data/hale/fcs.yaml");
-  std::ostringstream s;
-  s.precision(17);
-  s << 1.1 * k;
-  return s.str();
-}
 
 TEST(Regress, UnchangedLawPassesAndChangedGainIsReported) {
   const std::string base = temp_dir("regress_base"), same = temp_dir("regress_same"),

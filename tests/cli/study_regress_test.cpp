@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "changed_gain.hpp"
 #include "cli_runner.hpp"
 #include "common/yaml_access.hpp"
 
@@ -19,14 +20,6 @@ namespace {
 const std::string kSmall =
     " --config data/studies/takeoff.yaml --set monte_carlo.runs=16 --set iqc.bound_sweep.step=0.5"
     " --set iqc.bound_sweep.stop=0.51 --set 'iqc.horizons_s=[5, 10]' --quiet";
-
-std::string changed_gain() {
-  const double k = number_at_path(load_yaml_file("data/hale/fcs.yaml"), "pitch.k_theta", "data/hale/fcs.yaml");
-  std::ostringstream s;
-  s.precision(17);
-  s << 1.1 * k;
-  return s.str();
-}
 
 // The study exits 1 if a claim fails; the comparison needs only a finished study.
 void run_study(const std::string& dir, const std::string& extra) {
