@@ -12,3 +12,9 @@ foreach(src ${HALE_BENCH_SOURCES})
   target_compile_definitions(${name} PRIVATE HALE_SOURCE_DIR="${HALE_SOURCE_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 endforeach()
+
+# The campaign benchmark runs the real takeoff binding of `hale mc`.
+if(TARGET bench_campaign)
+  target_sources(bench_campaign PRIVATE ${HALE_SOURCE_DIR}/cli/takeoff_binding.cpp)
+  target_link_libraries(bench_campaign PRIVATE nlohmann_json::nlohmann_json)
+endif()

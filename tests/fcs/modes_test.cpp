@@ -22,8 +22,14 @@ void* operator new(std::size_t size) {
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
+// GCC 12 inlines these into gtest's `new TestClass` and, not seeing the replacement operator new
+// above, warns of a malloc/delete mismatch (-Wmismatched-new-delete; seen in the sanitizer build):
+// the pair is matched by construction here.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace hale::fcs::testing {
 namespace {
