@@ -116,9 +116,13 @@ StateSpace Interconnection::build() const {
   const Eigen::FullPivLU<Eigen::MatrixXd> lu(M);
   if (nu > 0 && !lu.isInvertible())
     throw LogicError("interconnection: algebraic loop I - F D is singular (ill-posed wiring)");
-  const Eigen::MatrixXd Ux =
-      nu > 0 ? Eigen::MatrixXd(lu.solve(F * C)) : Eigen::MatrixXd::Zero(0, nx);
-  const Eigen::MatrixXd Ur = nu > 0 ? Eigen::MatrixXd(lu.solve(E)) : Eigen::MatrixXd::Zero(0, nr);
+  // Eigen's triangular solve binds a reference to the data of an empty right-hand side (null):
+  // undefined behaviour for a loop without states or without external inputs, so those are zero.
+  const auto solve = [&](const Eigen::MatrixXd& rhs) {
+    return nu > 0 && rhs.cols() > 0 ? Eigen::MatrixXd(lu.solve(rhs)) : Eigen::MatrixXd::Zero(nu, rhs.cols());
+  };
+  const Eigen::MatrixXd Ux = solve(F * C);
+  const Eigen::MatrixXd Ur = solve(E);
   out.a = A + B * Ux;
   out.b = B * Ur;
   out.c = H * (C + D * Ux);

@@ -1,4 +1,13 @@
 # One GoogleTest executable per module folder under tests/; ctest runs them all.
+# OpenMPI does not free all it allocates at MPI_Finalize (in its dlopened components too, so a
+# suppression by library name cannot catch it): the MPI tests of the sanitizer build check
+# addresses and undefined behaviour but not leaks. The same engine code runs leak-checked in the
+# OpenMP tests.
+set(HALE_MPI_TEST_ASAN "")
+if(HALE_SANITIZE)
+  set(HALE_MPI_TEST_ASAN ";ASAN_OPTIONS=detect_leaks=0")
+endif()
+
 function(hale_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})

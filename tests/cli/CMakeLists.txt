@@ -12,6 +12,6 @@ if(TARGET hale-mpi)
                    ${HALE_SOURCE_DIR}/data/campaigns/takeoff.yaml
                    ${CMAKE_CURRENT_BINARY_DIR}/hale_mpi_matches_hale_mc)
   set_tests_properties(cli.hale_mpi_matches_hale_mc PROPERTIES
-                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1${HALE_MPI_TEST_ASAN}"
                        TIMEOUT 300)
 endif()

@@ -12,6 +12,7 @@
 #include <numbers>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace {
 
@@ -28,8 +29,10 @@ std::string hale_exe() {
 
 CliRun run(const std::string& args) {
   CliRun r;
-  const std::string err_file =
-      (std::filesystem::temp_directory_path() / "hale_linearize_cli.err").string();
+  // One file per test process: ctest runs the tests of this file concurrently.
+  const std::string err_file = (std::filesystem::temp_directory_path() /
+                                ("hale_linearize_cli." + std::to_string(getpid()) + ".err"))
+                                   .string();
   FILE* pipe = popen((hale_exe() + " " + args + " 2>" + err_file).c_str(), "r");
   if (pipe == nullptr) return r;
   char buf[4096];

@@ -25,6 +25,6 @@ if(HALE_WITH_MPI)
                    ${CMAKE_CURRENT_BINARY_DIR}/mpi_matches_openmp
            WORKING_DIRECTORY ${HALE_SOURCE_DIR})
   set_tests_properties(montecarlo.mpi_matches_openmp PROPERTIES
-                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1${HALE_MPI_TEST_ASAN}"
                        TIMEOUT 300)
 endif()

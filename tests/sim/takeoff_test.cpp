@@ -27,7 +27,8 @@ TEST(Takeoff, NominalTakeoffMeetsTheScenarioRequirements) {
   const double release_altitude = 1.5;
   EXPECT_GE(r.min_altitude_after_release_m, release_altitude - 0.5) << "no sink towards the ground after release";
   const auto alpha = r.column("alpha_deg");
-  const auto& ac = *load_scenario(testing::source_path("data/scenarios/takeoff.yaml")).aircraft;
+  const Scenario scenario = load_scenario(testing::source_path("data/scenarios/takeoff.yaml"));
+  const auto& ac = *scenario.aircraft;
   const double stall_deg = ac.polars[0].stall_alpha_rad() * kRadToDeg;
   EXPECT_LT(alpha.maxCoeff(), stall_deg - kStallMarginDeg);
   const auto elevator = r.column("elevator_deg");
