@@ -57,10 +57,12 @@ void apply_options(Campaign& c, const CampaignOptions& o) {
     throw InputError("--threads", "", std::to_string(o.threads), "an integer >= 0");
   for (const auto& text : o.set) {
     const Override item = parse_override(text);
-    for (const auto& d : c.dispersions)
-      if (d.key == item.path)
+    for (const auto& d : c.dispersions) {
+      if (d.key == item.path) {
         throw InputError("--set", item.path, item.value,
                          "a key that " + c.file + " does not disperse");
+      }
+    }
     c.common.push_back(item);
   }
 }
@@ -104,9 +106,10 @@ int run_campaign_command(const CampaignOptions& o, const BindFunction& bind, std
   }
 
   if (o.only) {
-    if (*o.only < 0 || *o.only >= campaign.runs)
+    if (*o.only < 0 || *o.only >= campaign.runs) {
       throw InputError("--only", "", std::to_string(*o.only),
                        "a run index in [0, " + std::to_string(campaign.runs) + ")");
+    }
     RunResult nominal = binding.run(reference_case(campaign));
     ReferenceRun reference;
     std::string reason;
@@ -144,10 +147,11 @@ int run_campaign_command(const CampaignOptions& o, const BindFunction& bind, std
     case CampaignState::kComplete:
       break;
   }
-  if (o.json)
+  if (o.json) {
     out << outcome.summary.dump(2) << "\n";
-  else
+  } else {
     print_outcome(outcome, o.out_dir, out);
+  }
   return 0;
 }
 

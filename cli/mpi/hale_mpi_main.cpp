@@ -13,22 +13,54 @@
 #include "cli/options.hpp"
 #include "cli/takeoff_binding.hpp"
 #include "common/error.hpp"
+#include "montecarlo/campaign.hpp"
 #include "montecarlo/command.hpp"
 #include "montecarlo/mpi_campaign.hpp"
 
 namespace {
 
-int run(int argc, char** argv, bool primary) {
+constexpr const char* kUsage = "--campaign FILE [options]  (as: mpirun -np N hale-mpi OPTIONS)";
+
+// Parses the options; false after --help.
+bool parse(int argc, char** argv, hale::mc::CampaignOptions& options, std::ostream& help) {
   namespace po = hale::cli::po;
   po::options_description desc("options");
-  hale::mc::CampaignOptions options;
   hale::mc::add_campaign_options(desc, options);
   po::variables_map vm;
   const std::vector<std::string> args(argv + 1, argv + argc);
-  std::ostringstream silent;
-  if (!hale::cli::parse_options("mc", "--campaign FILE [options]  (as: mpirun -np N hale-mpi OPTIONS)",
-                                desc, args, vm))
+  std::streambuf* const saved = std::cout.rdbuf(help.rdbuf());  // usage on rank 0 only
+  const bool go = hale::cli::parse_options("mc", kUsage, desc, args, vm);
+  std::cout.rdbuf(saved);
+  return go;
+}
+
+// The input as every rank reads it (options, campaign file, data): 0, or 2 with the message (3 for
+// an internal error).
+// Done before any collective call, so that all ranks agree on bad input and end together with
+// one message instead of racing each other's MPI_Abort.
+int check_input(int argc, char** argv, std::string& message) {
+  try {
+    std::ostringstream ignored;
+    hale::mc::CampaignOptions options;
+    if (!parse(argc, argv, options, ignored)) return 0;
+    if (options.campaign_file.empty()) throw hale::InputError("--campaign", "", "", "a campaign file");
+    const auto binding = hale::cli::bind_takeoff(hale::mc::scenario_file_of(options.campaign_file));
+    hale::mc::Campaign campaign = hale::mc::load_campaign(options.campaign_file, binding.nominal);
+    hale::mc::apply_options(campaign, options);
     return 0;
+  } catch (const hale::InputError& e) {
+    message = e.what();
+    return 2;
+  } catch (const std::exception& e) {
+    message = std::string("internal error: ") + e.what();
+    return 3;
+  }
+}
+
+int run(int argc, char** argv, bool primary) {
+  std::ostringstream silent;
+  hale::mc::CampaignOptions options;
+  if (!parse(argc, argv, options, primary ? std::cout : silent)) return 0;
   hale::mc::CampaignExecution execution;
   execution.primary = primary;
   execution.run = [](const hale::mc::Campaign& campaign, const hale::mc::RunFunction& f,
@@ -44,14 +76,30 @@ int run(int argc, char** argv, bool primary) {
 int main(int argc, char** argv) {
   MPI_Init(&argc, &argv);
   int rank = 0;
+  int size = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+
+  // Bad input: every rank checks, the lowest rank that found it prints, all exit with 2.
+  std::string message;
+  const int mine = check_input(argc, argv, message);
+  int worst = 0;
+  MPI_Allreduce(&mine, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  if (worst != 0) {
+    int reporter = mine != 0 ? rank : size;
+    MPI_Allreduce(MPI_IN_PLACE, &reporter, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    if (rank == reporter) std::cerr << "hale-mpi: error: " << message << std::endl;
+    MPI_Finalize();
+    return worst;
+  }
+
+  // Past the input check an error on one rank ends the whole job: the others may be waiting in
+  // a collective call.
   int code = 0;
-  // Bad input is found by every rank alike; any error ends the whole job, since the other ranks
-  // may be waiting in a collective call.
   try {
     code = run(argc, argv, rank == 0);
   } catch (const hale::InputError& e) {
-    if (rank == 0) std::cerr << "hale-mpi: error: " << e.what() << std::endl;
+    std::cerr << "hale-mpi (rank " << rank << "): error: " << e.what() << std::endl;
     MPI_Abort(MPI_COMM_WORLD, 2);
   } catch (const std::exception& e) {
     std::cerr << "hale-mpi (rank " << rank << "): internal error: " << e.what() << std::endl;

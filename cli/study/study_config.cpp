@@ -48,9 +48,10 @@ StudyConfig load_study_config(const std::string& path, const Overrides& all_over
   c.sweep.resolution = s.number_in("resolution", 1e-5, c.sweep.step, std::min(0.01, c.sweep.step));
   c.horizons_s = q.numbers("horizons_s");
   if (c.horizons_s.empty()) q.fail("horizons_s", "[]", "at least one final time after release [s]");
-  for (std::size_t i = 0; i < c.horizons_s.size(); ++i)
+  for (std::size_t i = 0; i < c.horizons_s.size(); ++i) {
     if (!(c.horizons_s[i] > 0.0) || (i > 0 && !(c.horizons_s[i] > c.horizons_s[i - 1])))
       q.fail("horizons_s", std::to_string(c.horizons_s[i]), "increasing times > 0 s after release");
+  }
   c.horizon_bound = q.number_in("horizon_bound", 0.0, 0.999, c.design_bound);
   if (q.has("trajectory_cover")) {
     const YamlMap tc = q.map("trajectory_cover");

@@ -100,14 +100,18 @@ void compare_list(Comparer& c, const StudyDocument& base, const StudyDocument& r
                   const std::string& pointer, const std::string& key, const std::string& label,
                   const std::string& unit, const StudyTolerances& tol) {
   const auto kb = keys_of(base, pointer, key), kr = keys_of(run, pointer, key);
-  if (kb != kr)
-    throw InputError(run.dir + "/study.json", pointer, "", "the same " + key +
-                     " values as the baseline " + base.dir + " (the studies are not comparable)");
+  if (kb != kr) {
+    std::string expected = "the same " + key;
+    expected += " values as the baseline " + base.dir + " (the studies are not comparable)";
+    throw InputError(run.dir + "/study.json", pointer, "", expected);
+  }
   for (std::size_t i = 0; i < kb.size(); ++i) {
     const std::string at = pointer + "/" + std::to_string(i);
     const bool fb = base.study.at(json::json_pointer(at + "/feasible")).get<bool>();
     const bool fr = run.study.at(json::json_pointer(at + "/feasible")).get<bool>();
-    const std::string name = "bound at " + label + " = " + format(kb[i]) + unit + " (m)";
+    std::string name = "bound at " + label;
+    name += " = " + format(kb[i]);
+    name += unit + " (m)";
     if (fb && fr) {
       c.add_at(name, at + "/bound_m", 0.0, tol.bound_relative, Direction::kHigherIsWorse);
     } else if (fb != fr) {  // feasibility lost is worse; gained is better
@@ -141,9 +145,10 @@ bool is_study_dir(const std::string& dir) {
 
 StudyDocument load_study_document(const std::string& dir) {
   StudyDocument d{dir, read_json_file(dir + "/study.json"), read_json_file(dir + "/claims.json")};
-  if (d.study.value("state", std::string()) != "finished")
+  if (d.study.value("state", std::string()) != "finished") {
     throw InputError(dir + "/study.json", "state", d.study.value("state", std::string()),
                      "finished (continue the study with hale study --resume)");
+  }
   return d;
 }
 
@@ -186,17 +191,22 @@ std::vector<StudyComparison> compare_studies(const StudyDocument& base, const St
 
   const std::string dev = "/steps/6-montecarlo/summary/deviation";
   const json& qb = base.study.at(json::json_pointer(dev + "/end/quantiles"));
-  for (const auto& [p, v] : qb.items())
-    c.add_at("Monte-Carlo dh(t_end) quantile " + p + " (m)", dev + "/end/quantiles/" + p,
-             tol.deviation_m, tol.deviation_relative, Direction::kNone);
+  for (const auto& [p, v] : qb.items()) {
+    std::string name = "Monte-Carlo dh(t_end) quantile " + p;
+    name += " (m)";
+    std::string pointer = dev + "/end/quantiles/";
+    pointer += p;
+    c.add_at(name, pointer, tol.deviation_m, tol.deviation_relative, Direction::kNone);
+  }
   c.add_at("Monte-Carlo largest |dh(t)| (m)", dev + "/max_abs/max", tol.deviation_m,
            tol.deviation_relative, Direction::kHigherIsWorse);
   const std::string mc = "/steps/6-montecarlo/summary";
   c.add_count("Monte-Carlo failed runs", number_at(base, mc + "/failures/count"),
               number_at(run, mc + "/failures/count"));
-  if (base.study.contains(json::json_pointer(dev + "/bound/end_beyond/count")))
+  if (base.study.contains(json::json_pointer(dev + "/bound/end_beyond/count"))) {
     c.add_at("Monte-Carlo runs with |dh(t_end)| beyond the bound",
              dev + "/bound/end_beyond/count", tol.failures, 0.0, Direction::kHigherIsWorse);
+  }
 
   // A claim that held in the baseline and fails now is a regression whatever the tolerances.
   for (const json& cb : base.claims) {

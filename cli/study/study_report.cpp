@@ -150,10 +150,11 @@ json check_claims(const StudyConfig& c, const json& done, const std::string& stu
       }
       std::string detail = "largest |dh(t)| / envelope(t) = " + num(worst_ratio) + " at t = " + num(worst_t) +
                            " s (|dh| " + num(worst_dev) + " m, envelope " + num(envelope(worst_t)) + " m)";
-      if (covered)
+      if (covered) {
         detail += "; the envelope covers " + cover["key"].get<std::string>() + " in [" + num(cover["low"]) + ", " +
                   num(cover["high"]) + "]; the nominal envelope alone: largest ratio " + num(nominal_ratio) +
                   " at t = " + num(nominal_t) + " s";
+      }
       claims.push_back(claim("mc_within_envelope", s, holds, detail));
     }
   }
@@ -225,9 +226,10 @@ void write_report(const StudyConfig& c, const json& done, const json& claims, co
   r << "| nominal altitude at the end [m] | about 7 | " << num(nominal.value("final_altitude_m", json())) << " |\n";
   r << "| design bound b | " << paper("design_bound") << " | " << num(c.design_bound) << " ("
     << num(disk_gain_margin_db(c.design_bound), 3) << " dB, " << num(disk_phase_margin_deg(c.design_bound), 3) << " deg) |\n";
-  if (bounds.contains("design"))
+  if (bounds.contains("design")) {
     r << "| worst-case bound at the design b [m] | " << paper("design_bound_m") << " | "
       << num(bounds["design"]["bound_m"]) << " |\n";
+  }
   const bool edge_found = !bounds.value("first_infeasible_b", json()).is_null();
   r << "| largest feasible b | " << paper("largest_feasible_bound") << " | "
     << (edge_found || !bounds.contains("largest_feasible_b") ? "" : "at least ")
@@ -250,9 +252,10 @@ void write_report(const StudyConfig& c, const json& done, const json& claims, co
   r << "| clearance at the end (altitude - ground clearance) [m] | - | " << num(bounds.value("clearance_m", json())) << " |\n";
   if (worst.contains("bound_m")) {
     r << "| bound at b = " << num(c.replay_bound) << " [m] | " << paper("small_bound_m") << " | " << num(worst["bound_m"]) << " |\n";
-    if (worst.contains("down"))
+    if (worst.contains("down")) {
       r << "| worst-case wind replayed, dh(T) [m] | " << (p.contains("replay_deviation_m") ? "-" + num(p["replay_deviation_m"]) : "-")
         << " | " << num(worst["down"]["deviation_m"]) << " (opposite sign: " << num(worst["replays"][0]["deviation_m"].get<double>() == worst["down"]["deviation_m"].get<double>() ? worst["replays"][1]["deviation_m"] : worst["replays"][0]["deviation_m"]) << ") |\n";
+    }
   }
   if (mc.contains("summary")) {
     const json& end = mc["summary"]["deviation"]["end"];
@@ -269,9 +272,10 @@ void write_report(const StudyConfig& c, const json& done, const json& claims, co
   r << "| runtime: whole chain | " << paper("chain_runtime") << " | " << num(total, 3) << " s |\n\n";
 
   r << "## Claims\n\n| claim | holds | detail |\n|---|---|---|\n";
-  for (const json& cl : claims)
+  for (const json& cl : claims) {
     r << "| " << cell(cl["statement"].get<std::string>()) << " | " << (cl["holds"].get<bool>() ? "yes" : "**NO**")
       << " | " << cell(cl["detail"].get<std::string>()) << " |\n";
+  }
 
   r << "\n## Steps\n\n| step | seconds | outputs |\n|---|---|---|\n";
   const std::pair<const char*, const char*> steps[] = {
@@ -281,9 +285,10 @@ void write_report(const StudyConfig& c, const json& done, const json& claims, co
       {"4-horizons", "horizons.csv, horizons_cover.csv, trajectory_term.csv, trajectory_low/, trajectory_high/, step.json"},
       {"5-worst-case", "wind_plus.csv, wind_minus.csv, replay_plus/, replay_minus/"},
       {"6-montecarlo", "records.csv, records.jsonl, cdf.csv, envelope.csv, summary.json"}};
-  for (const auto& [name, outputs] : steps)
+  for (const auto& [name, outputs] : steps) {
     r << "| " << name << " | " << (done.contains(name) ? num(done[name].value("seconds", 0.0), 3) : "not run") << " | "
       << outputs << " |\n";
+  }
 
   if (done.contains("4-horizons")) {
     r << "\n## Bounds over horizons (b = " << num(done["4-horizons"]["b"]) << ")\n\n| T after release [s] | bound [m] |\n|---|---|\n";
@@ -297,16 +302,18 @@ void write_report(const StudyConfig& c, const json& done, const json& claims, co
         << "| T after release [s] | bound, low end [m] | bound, high end [m] | largest [m] |\n|---|---|---|---|\n";
       const json& lo = cover["trajectories"][0]["records"];
       const json& hi = cover["trajectories"][1]["records"];
-      for (std::size_t i = 0; i < cover["records"].size(); ++i)
+      for (std::size_t i = 0; i < cover["records"].size(); ++i) {
         r << "| " << num(cover["records"][i]["horizon_s"]) << " | " << num(lo[i]["bound_m"]) << " | "
           << num(hi[i]["bound_m"]) << " | " << num(cover["records"][i]["bound_m"]) << " |\n";
+      }
     }
   }
   if (bounds.contains("sweep")) {
     r << "\n## Sweep over b (Fig. 7)\n\n| b | gain / phase margin | feasible | bound [m] | seconds |\n|---|---|---|---|---|\n";
-    for (const json& s : bounds["sweep"])
+    for (const json& s : bounds["sweep"]) {
       r << "| " << num(s["b"]) << " | " << num(s["gain_margin_db"], 3) << " dB / " << num(s["phase_margin_deg"], 3) << " deg | "
         << (s["feasible"].get<bool>() ? "yes" : "no") << " | " << num(s["bound_m"]) << " | " << num(s["seconds"], 3) << " |\n";
+    }
   }
   r << "\n## Figures\n\n![Fig. 7](figures/fig7_bound_vs_b.png)\n![Fig. 8](figures/fig8_worst_case_replay.png)\n"
        "![Fig. 9a](figures/fig9a_cdf.png)\n![Fig. 9b](figures/fig9b_envelope.png)\n";

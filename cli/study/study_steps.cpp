@@ -130,7 +130,7 @@ std::vector<json> bound_records(const iqc::AnalysisProblem& p, const std::vector
   std::mutex log_mutex;
   std::exception_ptr failure;
   std::vector<std::thread> pool;
-  for (int w = 0; w < std::min<int>(workers, static_cast<int>(cases.size())); ++w)
+  for (int w = 0; w < std::min<int>(workers, static_cast<int>(cases.size())); ++w) {
     pool.emplace_back([&] {
       for (std::size_t i = next++; i < cases.size(); i = next++) {
         try {
@@ -144,6 +144,7 @@ std::vector<json> bound_records(const iqc::AnalysisProblem& p, const std::vector
         }
       }
     });
+  }
   for (auto& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
   return out;
@@ -245,19 +246,21 @@ json step_bounds(const StudyConfig& c, const StepContext& x) {
       const double b = r["b"];
       if (first_infeasible >= 0.0 && b > first_infeasible) continue;  // beyond the edge: not needed
       sweep.push_back(r);
-      if (r["feasible"].get<bool>())
+      if (r["feasible"].get<bool>()) {
         last_feasible = std::max(last_feasible, b);
-      else if (first_infeasible < 0.0 || b < first_infeasible)
+      } else if (first_infeasible < 0.0 || b < first_infeasible) {
         first_infeasible = b;
+      }
     }
   }
   // Feasible points above the first infeasible one would make the edge ambiguous: keep the
   // contiguous feasible range only.
   if (first_infeasible >= 0.0) {
     last_feasible = -1.0;
-    for (const json& r : sweep)
+    for (const json& r : sweep) {
       if (r["feasible"].get<bool>() && r["b"].get<double>() < first_infeasible)
         last_feasible = std::max(last_feasible, r["b"].get<double>());
+    }
   }
   if (first_infeasible > 0.0 && last_feasible >= 0.0) {
     double lo = last_feasible;
@@ -277,11 +280,12 @@ json step_bounds(const StudyConfig& c, const StepContext& x) {
   j["first_infeasible_b"] = first_infeasible >= 0.0 ? json(first_infeasible) : json(nullptr);
   // The first b whose bound exceeds the clearance at the end (or that has no bound at all).
   double impact = -1.0;
-  for (const json& r : sweep)
+  for (const json& r : sweep) {
     if (!r["feasible"].get<bool>() || r["bound_m"].get<double>() > clearance) {
       impact = r["b"];
       break;
     }
+  }
   j["clearance_m"] = clearance;
   j["impact_b"] = impact >= 0.0 ? json(impact) : json(nullptr);
   j["impact_by_infeasibility"] = impact >= 0.0 && first_infeasible >= 0.0 && impact >= first_infeasible;
@@ -374,9 +378,10 @@ json trajectory_term(const StudyConfig& c, const std::string& key, double lo, do
     o.push_back({key, number_text(v)});
     const sim::SimulationResult r = sim::simulate(sim::load_scenario(c.scenario_file, with_model(c, o)));
     runs.push_back({{"value", v}, {"status", sim::to_string(r.status)}, {"reason", r.reason}});
-    if (r.status != sim::RunStatus::kOk || r.history.rows() != n)
+    if (r.status != sim::RunStatus::kOk || r.history.rows() != n) {
       return {{"ok", false}, {"reason", "the nominal takeoff at " + key + " = " + number_text(v) + ": " +
                                             sim::to_string(r.status) + " " + r.reason}};
+    }
     const Eigen::VectorXd dh = r.history.col(ch) - nominal.history.col(ch);
     table.col(1) = table.col(1).cwiseMax(dh.cwiseAbs());
     if (k == 0) table.col(2) = dh;

@@ -16,8 +16,11 @@
 namespace hale::iqc {
 namespace {
 
+// One folder per test: ctest runs the tests of this file concurrently, and several write the
+// same file names.
 std::string temp_dir() {
-  const std::string d = std::string(HALE_BINARY_DIR) + "/iqc_test_files";
+  const std::string d = std::string(HALE_BINARY_DIR) + "/iqc_test_files/" +
+                        ::testing::UnitTest::GetInstance()->current_test_info()->name();
   std::filesystem::create_directories(d);
   return d + "/";
 }
