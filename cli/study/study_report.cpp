@@ -321,6 +321,12 @@ void write_report(const StudyConfig& c, const json& done, const json& claims, co
     << "- IQC: design b " << c.design_bound << ", sweep from " << c.sweep.start << " in steps of " << c.sweep.step
     << " to " << c.sweep.stop << " (edge to " << c.sweep.resolution << "), horizons b " << c.horizon_bound
     << ", replay b " << c.replay_bound << "\n"
+    << "- envelope cover: "
+    << (c.trajectory_cover.empty() ? std::string("none (the nominal envelope alone)")
+                                   : c.trajectory_cover + ", " + std::to_string(c.trajectory_samples) + " runs across its range")
+    << "\n"
+    << "- Monte-Carlo: " << num(mc.value("summary", json::object()).value("runs", json())) << " runs, master seed "
+    << mc.value("summary", json::object()).value("master_seed", json()).dump() << ", campaign `" << c.campaign_file << "`\n"
     << "- hale " << HALE_VERSION << ", Eigen " << EIGEN_WORLD_VERSION << "." << EIGEN_MAJOR_VERSION << "."
     << EIGEN_MINOR_VERSION << ", SUNDIALS " << SUNDIALS_VERSION << ", compiler " << __VERSION__ << "\n";
   write_text_file(study_dir + "/report.md", r.str());
