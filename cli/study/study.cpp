@@ -39,6 +39,7 @@ struct Step {
 }  // namespace
 
 int run_study(const StudyConfig& c, const StudyOptions& o, std::ostream& log) {
+  check_study_inputs(c);  // bad input before any step spends compute on it
   const std::string fp = fingerprint(c);
   fs::create_directories(o.out_dir);
   const std::string marker = o.out_dir + "/study.json";

@@ -443,6 +443,11 @@ json trajectory_cover(const StudyConfig& c, const StepContext& x, const iqc::Ana
   return cover;
 }
 
+void check_study_inputs(const StudyConfig& c) {
+  double lo = 0.0, hi = 0.0;
+  if (!c.trajectory_cover.empty()) (void)dispersed_range(c, c.trajectory_cover, lo, hi);
+}
+
 json step_horizons(const StudyConfig& c, const StepContext& x) {
   const auto t0 = std::chrono::steady_clock::now();
   const iqc::AnalysisProblem p = load_analysis_problem(x);

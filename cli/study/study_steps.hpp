@@ -20,6 +20,10 @@ struct StepContext {
   std::ostream* log = nullptr;
 };
 
+// Input that only the steps would read: the campaign file and the dispersion the envelope
+// covers (a key drawn from an unbounded distribution is an InputError).
+void check_study_inputs(const StudyConfig& c);
+
 nlohmann::json step_nominal(const StudyConfig& c, const StepContext& x);
 nlohmann::json step_linearize(const StudyConfig& c, const StepContext& x);
 nlohmann::json step_bounds(const StudyConfig& c, const StepContext& x);

@@ -189,6 +189,27 @@ TEST(Study, BadStudyFileNamesTheKey) {
   const CliResult s = run_hale("study --config " + config + " --out " + dir + " --set iqc.trajectory_cover.samples=1");
   EXPECT_EQ(s.exit_code, 2) << s.output;
   EXPECT_NE(s.output.find("iqc.trajectory_cover.samples"), std::string::npos) << s.output;
+
+  // The envelope cannot cover a take-off airspeed drawn from an unbounded normal: bad input,
+  // found before any step runs (no study.json written).
+  std::ifstream shipped(std::string(HALE_SOURCE_DIR) + "/data/campaigns/takeoff.yaml");
+  std::string text((std::istreambuf_iterator<char>(shipped)), std::istreambuf_iterator<char>());
+  const auto replace = [&text](const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  replace("scenario: ../scenarios/takeoff.yaml", "scenario: " + std::string(HALE_SOURCE_DIR) + "/data/scenarios/takeoff.yaml");
+  replace("distribution: uniform\n    reference: offset\n    min: -1.0\n    max: 1.0",
+          "distribution: normal\n    reference: offset\n    mean: 0.0\n    sigma: 0.3");
+  const std::string normal_dir = temp_dir("study_normal");
+  std::filesystem::create_directories(normal_dir);
+  std::ofstream(normal_dir + "/campaign.yaml") << text;
+  const CliResult n = run_hale("study --config " + config + " --out " + normal_dir + "/out --set campaign=" + normal_dir + "/campaign.yaml");
+  EXPECT_EQ(n.exit_code, 2) << n.output;
+  EXPECT_NE(n.output.find("iqc.trajectory_cover.key"), std::string::npos) << n.output;
+  EXPECT_NE(n.output.find("unbounded normal"), std::string::npos) << n.output;
+  EXPECT_FALSE(std::filesystem::exists(normal_dir + "/out/study.json"));
 }
 
 }  // namespace
