@@ -99,9 +99,10 @@ json bound_record_quiet(iqc::AnalysisProblem p, double b, double tf_s, std::stri
   return j;
 }
 
-json bound_record(const iqc::AnalysisProblem& p, double b, std::ostream& log, double tf_s = -1.0) {
+json bound_record(const iqc::AnalysisProblem& p, double b, std::ostream& log, double tf_s = -1.0,
+                  const json& seed = json()) {
   std::string line;
-  json j = bound_record_quiet(p, b, tf_s, line);
+  json j = bound_record_quiet(p, b, tf_s, line, seed);
   log << line << std::flush;
   return j;
 }
@@ -117,11 +118,8 @@ std::vector<json> bound_records(const iqc::AnalysisProblem& p, const std::vector
   std::vector<json> out(cases.size());
   const auto seed_of = [&](std::size_t i) { return i < seeds.size() ? seeds[i] : json(); };
   if (workers <= 1 || cases.size() <= 1) {
-    for (std::size_t i = 0; i < cases.size(); ++i) {
-      std::string line;
-      out[i] = bound_record_quiet(p, cases[i].first, cases[i].second, line, seed_of(i));
-      log << line << std::flush;
-    }
+    for (std::size_t i = 0; i < cases.size(); ++i)
+      out[i] = bound_record(p, cases[i].first, log, cases[i].second, seed_of(i));
     return out;
   }
   iqc::AnalysisProblem single = p;
