@@ -52,6 +52,15 @@ double nominal_lower_bound(const AnalysisProblem& p, long& solves) {
   return r.feasible ? r.gamma_lower : 0.0;
 }
 
+// The problem's Riccati options with the reachable state sizes of H filled in (once per
+// analysis: they set the absolute tolerances of every solve, riccati.hpp).
+RdeOptions scaled_rde(const AnalysisProblem& p, const LtvSystem& H) {
+  RdeOptions rde = p.settings.rde;
+  if (rde.state_scale.size() != H.nx())
+    rde.state_scale = reachable_state_scales(H, p.horizon, p.settings.gramian);
+  return rde;
+}
+
 }  // namespace
 
 LtvSystem extended_system(const AnalysisProblem& p) {
@@ -98,9 +107,10 @@ AnalysisResult analyse(const AnalysisProblem& p) {
   // steers the search.
   // The polish compares values to 1e-4 with solves at member_rel_tol; L-SHADE's members, compared
   // to 1e-3, use the looser lshade_rel_tol (gamma* moves by about the tolerance, relative).
-  RdeOptions member_rde = p.settings.rde;
-  member_rde.ode.rel_tol = std::max(p.settings.member_rel_tol, p.settings.rde.ode.rel_tol);
-  member_rde.escape_ratio = std::min(p.settings.member_escape_ratio, p.settings.rde.escape_ratio);
+  const RdeOptions final_rde = scaled_rde(p, H);
+  RdeOptions member_rde = final_rde;
+  member_rde.ode.rel_tol = std::max(p.settings.member_rel_tol, final_rde.ode.rel_tol);
+  member_rde.escape_ratio = std::min(p.settings.member_escape_ratio, final_rde.escape_ratio);
   RdeOptions lshade_rde = member_rde;
   lshade_rde.ode.rel_tol = std::max(p.settings.lshade_rel_tol, member_rde.ode.rel_tol);
   const ExtendedSizes sz = sizes_of(p);
@@ -247,7 +257,7 @@ AnalysisResult analyse(const AnalysisProblem& p) {
   fine.rel_tol = p.settings.final_rel_tol;
   const Eigen::MatrixXd M_best = p.uncertainty.matrix(best_theta);
   const BisectionResult final_r = search_gamma(
-      [&](double g) { return solve_rde(H, sz, M_best, g, p.metric, p.horizon, p.settings.rde); },
+      [&](double g) { return solve_rde(H, sz, M_best, g, p.metric, p.horizon, final_rde); },
       final_start, fine);
   out.bisection_iterations = final_r.solves;
   solves += member_solves.load() + final_r.solves;
@@ -313,9 +323,9 @@ BisectionResult verify_multiplier(const AnalysisProblem& p, const std::vector<do
   start.t0_s = p.horizon.t0_s;
   BisectionOptions fine = p.settings.bisection;
   fine.rel_tol = p.settings.final_rel_tol;
+  const RdeOptions rde = scaled_rde(p, H);
   return search_gamma(
-      [&](double g) { return solve_rde(H, sz, M, g, p.metric, p.horizon, p.settings.rde); }, start,
-      fine);
+      [&](double g) { return solve_rde(H, sz, M, g, p.metric, p.horizon, rde); }, start, fine);
 }
 
 std::vector<AnalysisResult> sweep_bound(const AnalysisProblem& base,
@@ -371,7 +381,7 @@ Signal worst_case_disturbance(const AnalysisProblem& p, const AnalysisResult& re
     const LtvSystem H = extended_system(p);
     const Eigen::MatrixXd M = p.uncertainty.matrix(result.theta);
     const ExtendedSizes sz = sizes_of(p);
-    RdeOptions opt = p.settings.rde;
+    RdeOptions opt = scaled_rde(p, H);
     opt.keep_trajectory = true;
     const double g = result.gamma_lower > 0.0 ? result.gamma_lower : result.gamma;
     const RdeResult r = solve_rde(H, sz, M, g, p.metric, p.horizon, opt);

@@ -54,6 +54,27 @@ GramianResult controllability_gramian(const LtvSystem& G, const ChannelSelection
   return out;
 }
 
+Eigen::VectorXd reachable_state_scales(const LtvSystem& G, const Horizon& horizon,
+                                       const MatrixOdeOptions& options) {
+  const ChannelSelection all{0, static_cast<int>(G.nu()), 0, 0};
+  LyapunovOde ode(G, all);
+  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(G.nx(), G.nx());
+  MatrixOdeOptions opt = options;
+  const double scale = std::max(G.at(horizon.t0_s).B.squaredNorm(), 1e-300);
+  opt.abs_tol = options.rel_tol * 1e-3 * scale * (horizon.tf_s - horizon.t0_s);
+  opt.abs_tol_matrix.resize(0, 0);
+  Eigen::VectorXd largest = Eigen::VectorXd::Zero(G.nx());
+  integrate_matrix_ode(ode, horizon.t0_s, horizon.tf_s, W, opt,
+                       [&](double, const Eigen::MatrixXd& Wt) {
+                         largest = largest.cwiseMax(Wt.diagonal());
+                         return true;
+                       });
+  Eigen::VectorXd r = largest.cwiseMax(0.0).cwiseSqrt();
+  const double top = r.allFinite() ? r.maxCoeff() : 0.0;
+  if (!(top > 0.0)) return Eigen::VectorXd::Ones(G.nx());
+  return r.cwiseMax(1e-6 * top);
+}
+
 NominalGain nominal_gain_euclidean(const LtvSystem& G, const ChannelSelection& channels,
                                    const Horizon& horizon, const MatrixOdeOptions& options) {
   NominalGain out;

@@ -30,6 +30,13 @@ struct GramianResult {
 GramianResult controllability_gramian(const LtvSystem& G, const ChannelSelection& channels,
                                       const Horizon& horizon, const MatrixOdeOptions& options);
 
+// How large each state of G gets on the horizon: r_i = sqrt(max_t W_ii(t)) with W the
+// controllability Gramian of all inputs from W(t0) = 0, i.e. the largest |x_i(t)| any input of
+// unit L2 norm can cause. States no input reaches get 1e-6 of the largest r. The Riccati solver
+// scales its absolute tolerances by these (riccati.hpp).
+Eigen::VectorXd reachable_state_scales(const LtvSystem& G, const Horizon& horizon,
+                                       const MatrixOdeOptions& options);
+
 struct NominalGain {
   double gamma = 0.0;
   Eigen::VectorXd direction;  // unit eigenvector v in the output space

@@ -237,7 +237,14 @@ MatrixOdeResult integrate_matrix_ode(MatrixOde& ode, double t_start, double t_en
   std::unique_ptr<void, CvodeFree> mem(CVodeCreate(CV_BDF, ctx.ctx));
   CVodeSetErrHandlerFn(mem.get(), silent_error_handler, nullptr);
   CVodeInit(mem.get(), rhs_fn, t_start, y.get());
-  CVodeSStolerances(mem.get(), options.rel_tol, options.abs_tol);
+  std::unique_ptr<_generic_N_Vector, VectorFree> abs_tol;
+  if (options.abs_tol_matrix.size() > 0) {
+    abs_tol.reset(N_VClone(y.get()));
+    as_matrix(abs_tol.get(), w.n) = options.abs_tol_matrix;
+    CVodeSVtolerances(mem.get(), options.rel_tol, abs_tol.get());
+  } else {
+    CVodeSStolerances(mem.get(), options.rel_tol, options.abs_tol);
+  }
   CVodeSetUserData(mem.get(), &w);
   CVodeSetMaxNumSteps(mem.get(), options.max_steps);
   CVodeSetMaxOrd(mem.get(), options.max_order);

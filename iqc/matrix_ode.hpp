@@ -17,6 +17,9 @@ enum class LinearSolverKind { kNewtonLyapunov, kKrylovLyapunov, kDense };
 struct MatrixOdeOptions {
   double rel_tol = 1e-7;
   double abs_tol = 1e-12;  // absolute tolerance on each entry of P
+  // Per-entry absolute tolerances (n x n, positive) in place of abs_tol when not empty: entries
+  // of P that belong to states of very different sizes need tolerances of their own.
+  Eigen::MatrixXd abs_tol_matrix;
   long max_steps = 100000;
   // BDF order limit. Measured on the 20-state example (docs/iqc.md): the step count is set by
   // accuracy, not stability, and order 5 needs the fewest steps.

@@ -8,6 +8,8 @@
 #include <limits>
 #include <sstream>
 
+#include "iqc/gramian.hpp"
+
 namespace hale::iqc {
 
 std::string to_string(RdeStatus status) {
@@ -141,7 +143,6 @@ RdeResult solve_rde(const LtvSystem& H, const ExtendedSizes& sizes, const Eigen:
       }
     }
   }
-  double q_scale = 0.0;
   for (double t : checks) {
     RiccatiOde probe(H, sizes, M, gamma, metric);
     if (!probe.prepare(t)) {
@@ -150,7 +151,6 @@ RdeResult solve_rde(const LtvSystem& H, const ExtendedSizes& sizes, const Eigen:
       result.reason = at_time("R not negative definite", t);
       return result;
     }
-    q_scale = std::max(q_scale, probe.q0().cwiseAbs().maxCoeff());
   }
 
   Eigen::MatrixXd P = Eigen::MatrixXd::Zero(n, n);
@@ -159,12 +159,28 @@ RdeResult solve_rde(const LtvSystem& H, const ExtendedSizes& sizes, const Eigen:
     const auto Ce = s.C.bottomRows(sizes.ne);
     P.noalias() = Ce.transpose() * Ce / gamma;
   }
-  const double p_scale =
-      std::max({P.cwiseAbs().maxCoeff(), (tf - t0) * q_scale, std::numeric_limits<double>::min()});
-  const double escape_level = options.escape_ratio * p_scale;
-
+  // Scales: with r the reachable sizes of the states (the largest |x_i| a unit disturbance can
+  // cause), r_i r_j P_ij is the storage of the states that can occur. The performance part of it,
+  // the terminal value |e(T)|^2 / gamma (or the running e'e / gamma of the L2 metric) of those
+  // states, does not depend on the units of the states nor on the size of the multiplier: the
+  // absolute tolerances are a fraction of it and the escape level a multiple.
+  const Eigen::VectorXd reach = options.state_scale.size() == n
+                                    ? options.state_scale
+                                    : reachable_state_scales(H, horizon, options.ode);
+  double storage_scale = (reach.asDiagonal() * P * reach.asDiagonal()).cwiseAbs().maxCoeff();
+  if (metric == Metric::kL2ToL2) {
+    for (double t : checks) {
+      const StateSpaceSample s = H.at(t);
+      const Eigen::MatrixXd Ce = s.C.bottomRows(sizes.ne) * reach.asDiagonal();
+      storage_scale =
+          std::max(storage_scale, (tf - t0) * (Ce.transpose() * Ce).cwiseAbs().maxCoeff() / gamma);
+    }
+  }
+  storage_scale = std::max(storage_scale, std::numeric_limits<double>::min());
+  const Eigen::VectorXd inv_r = reach.cwiseInverse();
   MatrixOdeOptions ode_options = options.ode;
-  ode_options.abs_tol = options.abs_tol_ratio * p_scale;
+  ode_options.abs_tol_matrix = (options.abs_tol_ratio * storage_scale) * inv_r * inv_r.transpose();
+  const double escape_level = options.escape_ratio * storage_scale;
   if (options.keep_trajectory) {
     result.trajectory.t_s.push_back(tf);
     result.trajectory.P.push_back(P);
@@ -174,7 +190,7 @@ RdeResult solve_rde(const LtvSystem& H, const ExtendedSizes& sizes, const Eigen:
       result.trajectory.t_s.push_back(t);
       result.trajectory.P.push_back(Pt);
     }
-    if (!(Pt.cwiseAbs().maxCoeff() <= escape_level)) {
+    if (!((reach.asDiagonal() * Pt * reach.asDiagonal()).cwiseAbs().maxCoeff() <= escape_level)) {
       return false;
     }
     return true;

@@ -45,11 +45,16 @@ std::string to_string(RdeStatus status);
 
 struct RdeOptions {
   MatrixOdeOptions ode;
-  // Finite escape: max |P_ij| above escape_ratio times the scale of P (max |P(T)_ij| and
-  // (T - t0) max |Cc'Mc Cc|_ij). Declaring escape early only makes the bound conservative.
+  // P is measured in the scaled form r_i r_j P_ij, with r the reachable sizes of the states
+  // (gramian.hpp, reachable_state_scales), against the storage scale s: the largest scaled entry
+  // of P(T) = C2'C2 / gamma (L2 metric: of (T - t0) Ce'Ce / gamma). Neither depends on the units
+  // of the states or on the size of the multiplier (docs/iqc.md, Scaling).
+  // Finite escape: a scaled entry above escape_ratio * s. Declaring escape early only makes the
+  // bound conservative.
   double escape_ratio = 1e10;
-  // Absolute tolerance of each entry of P relative to that scale.
-  double abs_tol_ratio = 1e-9;
+  // Absolute tolerance of each entry of P: abs_tol_ratio * s / (r_i r_j).
+  double abs_tol_ratio = 1e-8;
+  Eigen::VectorXd state_scale;  // r; empty: computed by solve_rde (one Gramian integration)
   bool keep_trajectory = false;
 };
 
