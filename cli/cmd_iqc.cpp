@@ -27,8 +27,10 @@ void print_summary(const AnalysisResult& r, const AnalysisProblem& p, const std:
   } else {
     std::cout << "infeasible: " << r.reason;
   }
-  std::cout << "; nominal gamma " << r.nominal_gamma << ", " << r.riccati_solves
-            << " Riccati solves, " << r.seconds << " s\n";
+  std::cout << "; nominal gamma " << r.nominal_gamma;
+  if (r.sampled_lower > 0.0) std::cout << ", best sampled static member " << r.sampled_lower;
+  std::cout << ", " << r.riccati_solves << " Riccati solves, " << r.seconds << " s\n";
+  if (!r.warning.empty()) std::cerr << "hale iqc: warning: " << label << r.warning << "\n";
 }
 
 void write_worst_case(const std::string& path, const AnalysisProblem& p, const AnalysisResult& r) {

@@ -1,6 +1,8 @@
 #include "iqc/analysis.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <omp.h>
 
 #include <algorithm>
 #include <atomic>
@@ -35,12 +37,7 @@ double nominal_lower_bound(const AnalysisProblem& p, long& solves) {
   const ChannelSelection ch = disturbance_channels(p);
   if (p.metric == Metric::kL2ToEuclidean)
     return nominal_gain_euclidean(p.plant, ch, p.horizon, p.settings.gramian).gamma;
-  // Plant restricted to [d] -> [e].
-  std::vector<StateSpaceSample> s;
-  for (const auto& k : p.plant.samples())
-    s.push_back({k.A, k.B.rightCols(ch.input_count), k.C.bottomRows(ch.output_count),
-                 k.D.bottomRightCorner(ch.output_count, ch.input_count)});
-  const LtvSystem G(p.plant.time_s(), s);
+  const LtvSystem G = nominal_part(p).plant;
   const ExtendedSizes sz{0, ch.input_count, 0, ch.output_count};
   BisectionOptions bo = p.settings.bisection;
   bo.rel_tol = p.settings.final_rel_tol;
@@ -61,7 +58,146 @@ RdeOptions scaled_rde(const AnalysisProblem& p, const LtvSystem& H) {
   return rde;
 }
 
+// The plant closed with the static w = L (C_v x + D_vd d), L = (I - Delta D_vw)^-1 Delta, from d
+// to e; false if the loop is not well posed at some grid time.
+bool close_static(const AnalysisProblem& p, const Eigen::MatrixXd& Delta, LtvSystem& closed) {
+  const int nw = p.nw, nv = p.nv, nd = p.nd(), ne = p.ne();
+  std::vector<StateSpaceSample> out;
+  for (const auto& s : p.plant.samples()) {
+    const Eigen::MatrixXd I_minus = Eigen::MatrixXd::Identity(nw, nw) - Delta * s.D.topLeftCorner(nv, nw);
+    const Eigen::FullPivLU<Eigen::MatrixXd> lu(I_minus);
+    if (!lu.isInvertible() || lu.rcond() < 1e-12) return false;
+    const Eigen::MatrixXd L = lu.solve(Delta);
+    const Eigen::MatrixXd Cv = s.C.topRows(nv), Dvd = s.D.topRightCorner(nv, nd);
+    const Eigen::MatrixXd Bw = s.B.leftCols(nw), Dew = s.D.bottomLeftCorner(ne, nw);
+    out.push_back({s.A + Bw * L * Cv, s.B.rightCols(nd) + Bw * L * Dvd,
+                   s.C.bottomRows(ne) + Dew * L * Cv, s.D.bottomRightCorner(ne, nd) + Dew * L * Dvd});
+  }
+  closed = LtvSystem(p.plant.time_s(), out);
+  return true;
+}
+
+// One optimisation of the multiplier: L-SHADE, the polish and the final verification.
+AnalysisResult analyse_once(const AnalysisProblem& p);
+
 }  // namespace
+
+AnalysisProblem nominal_part(const AnalysisProblem& p) {
+  const ChannelSelection ch = disturbance_channels(p);
+  std::vector<StateSpaceSample> s;
+  for (const auto& k : p.plant.samples())
+    s.push_back({k.A, k.B.rightCols(ch.input_count), k.C.bottomRows(ch.output_count),
+                 k.D.bottomRightCorner(ch.output_count, ch.input_count)});
+  AnalysisProblem q;
+  q.plant = LtvSystem(p.plant.time_s(), s);
+  q.horizon = p.horizon;
+  q.metric = p.metric;
+  q.disturbance_norm = p.disturbance_norm;
+  q.settings = p.settings;
+  q.settings.seeds.clear();
+  q.settings.rde.state_scale.resize(0);
+  return q;
+}
+
+SampledLowerBound sampled_lower_bound(const AnalysisProblem& p, int samples) {
+  SampledLowerBound out;
+  const auto& blocks = p.uncertainty.blocks();
+  if (blocks.empty() || p.metric != Metric::kL2ToEuclidean || samples < 1) return out;
+  // The gains of each block per sample: a common fraction of every range, then the corners.
+  std::vector<std::vector<double>> sets;
+  for (int i = 0; i < samples; ++i) {
+    const double f = samples == 1 ? 1.0 : static_cast<double>(i) / (samples - 1);
+    std::vector<double> d;
+    for (const auto& b : blocks) {
+      const auto [lo, hi] = b->static_gains();
+      d.push_back(lo + f * (hi - lo));
+    }
+    sets.push_back(d);
+  }
+  if (blocks.size() >= 2 && blocks.size() <= 4)
+    for (unsigned mask = 0; mask < (1u << blocks.size()); ++mask) {
+      std::vector<double> d;
+      for (std::size_t k = 0; k < blocks.size(); ++k) {
+        const auto [lo, hi] = blocks[k]->static_gains();
+        d.push_back(((mask >> k) & 1u) != 0u ? hi : lo);
+      }
+      sets.push_back(d);
+    }
+  std::vector<double> gains(sets.size(), -1.0);
+  const long n = static_cast<long>(sets.size());
+  const int threads = p.settings.optimizer.threads > 0 ? p.settings.optimizer.threads : omp_get_max_threads();
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (long i = 0; i < n; ++i) {
+    const auto& d = sets[static_cast<std::size_t>(i)];
+    Eigen::MatrixXd Delta = Eigen::MatrixXd::Zero(p.nw, p.nv);
+    int row = 0, col = 0;
+    for (std::size_t k = 0; k < blocks.size(); ++k) {
+      const int bw = blocks[k]->nw(), bv = blocks[k]->nv();
+      for (int j = 0; j < std::min(bw, bv); ++j) Delta(row + j, col + j) = d[k];
+      row += bw;
+      col += bv;
+    }
+    LtvSystem closed;
+    if (!close_static(p, Delta, closed)) continue;
+    const NominalGain g = nominal_gain_euclidean(closed, {0, p.nd(), 0, p.ne()}, p.horizon,
+                                                 p.settings.gramian);
+    if (g.gramian.ok && std::isfinite(g.gamma)) gains[static_cast<std::size_t>(i)] = g.gamma;
+  }
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    if (gains[i] < 0.0) continue;
+    ++out.samples;
+    if (gains[i] > out.gamma) {
+      out.gamma = gains[i];
+      out.deltas = sets[i];
+    }
+  }
+  return out;
+}
+
+AnalysisResult analyse(const AnalysisProblem& p) {
+  if (p.uncertainty.is_zero()) {
+    AnalysisResult r = analyse_once(nominal_part(p));
+    r.multiplier = p.uncertainty.describe(std::vector<double>(
+        static_cast<std::size_t>(p.uncertainty.num_parameters()), 0.0));
+    r.theta.clear();
+    return r;
+  }
+  AnalysisResult out = analyse_once(p);
+  const AnalysisSettings& s = p.settings;
+  if (p.uncertainty.empty() || p.metric != Metric::kL2ToEuclidean || s.lower_bound_samples < 1)
+    return out;
+  const auto start = std::chrono::steady_clock::now();
+  const SampledLowerBound lower = sampled_lower_bound(p, s.lower_bound_samples);
+  out.sampled_lower = lower.gamma;
+  auto far_above = [&](const AnalysisResult& r) {
+    return r.feasible && lower.gamma > 0.0 && r.gamma > lower.gamma * (1.0 + s.restart_gap);
+  };
+  double seconds = out.seconds;
+  for (int k = 0; k < s.restarts && far_above(out); ++k) {
+    AnalysisProblem again = p;
+    again.settings.seeds.clear();
+    again.settings.optimizer.seed = s.optimizer.seed + static_cast<std::uint64_t>(k) + 1;
+    AnalysisResult r = analyse_once(again);
+    seconds += r.seconds;
+    const long solves = out.riccati_solves + r.riccati_solves;
+    if (r.feasible && r.gamma < out.gamma) out = std::move(r);
+    out.riccati_solves = solves;
+    out.restarts = k + 1;
+  }
+  out.sampled_lower = lower.gamma;
+  if (far_above(out)) {
+    std::ostringstream w;
+    w.precision(4);
+    w << "the bound is " << 100.0 * (out.gamma / lower.gamma - 1.0)
+      << " % above the best sampled static member of the set (" << lower.gamma << ") after "
+      << out.restarts << " restart(s): the optimiser may have stopped in a poor valley, or the IQC "
+         "relaxation (or a dynamic member) lies this far above the static members";
+    out.warning = w.str();
+  }
+  out.seconds =
+      seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
 
 LtvSystem extended_system(const AnalysisProblem& p) {
   return extend_system(p.plant, p.nw, p.nv, p.uncertainty.filter());
@@ -88,7 +224,9 @@ BisectionResult gain_for_multiplier(const AnalysisProblem& p, const LtvSystem& H
                       start, options);
 }
 
-AnalysisResult analyse(const AnalysisProblem& p) {
+namespace {
+
+AnalysisResult analyse_once(const AnalysisProblem& p) {
   const auto start = std::chrono::steady_clock::now();
   AnalysisResult out;
   long solves = 0;
@@ -283,6 +421,8 @@ AnalysisResult analyse(const AnalysisProblem& p) {
   return out;
 }
 
+}  // namespace
+
 namespace {
 
 std::vector<std::size_t> sorted_order(const std::vector<double>& values) {
@@ -367,6 +507,7 @@ std::vector<AnalysisResult> sweep_final_time(const AnalysisProblem& base,
 }
 
 Signal worst_case_disturbance(const AnalysisProblem& p, const AnalysisResult& result) {
+  if (p.uncertainty.is_zero()) return worst_case_disturbance(nominal_part(p), result);
   const ChannelSelection ch = disturbance_channels(p);
   const int samples = std::max(p.settings.worst_case_samples, 2);
   Signal sig;
@@ -467,6 +608,9 @@ nlohmann::json to_json(const AnalysisResult& r, const AnalysisProblem& p) {
   j["optimizer_riccati_solves"] = r.optimizer_solves;
   j["polish_riccati_solves"] = r.polish_solves;
   j["riccati_solves"] = r.riccati_solves;
+  j["sampled_lower_bound"] = r.sampled_lower > 0.0 ? nlohmann::json(r.sampled_lower) : nlohmann::json(nullptr);
+  j["restarts"] = r.restarts;
+  j["warning"] = r.warning.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.warning);
   j["seconds"] = r.seconds;
   j["seconds_per_riccati_solve"] =
       r.riccati_solves > 0 ? r.seconds / static_cast<double>(r.riccati_solves) : 0.0;

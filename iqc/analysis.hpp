@@ -33,6 +33,15 @@ struct AnalysisSettings {
   double polish_rel_tol = 1e-4;  // search resolution of the polish
   MatrixOdeOptions gramian;
   int worst_case_samples = 1001;
+  // Check against a cheap lower bound (L2-to-Euclidean metric): the best exact gain of the plant
+  // closed with `lower_bound_samples` static members of the set (sampled_lower_bound). A bound
+  // more than restart_gap (relative) above it starts the optimiser again, up to `restarts`
+  // times, from another random population without seeds; the better result is kept and one still
+  // above it carries a warning. The gap is not an error in itself: the IQC relaxation and dynamic
+  // members can lie well above the static ones near the edge of feasibility.
+  int lower_bound_samples = 9;
+  double restart_gap = 0.25;
+  int restarts = 1;
 };
 
 struct AnalysisProblem {
@@ -66,9 +75,29 @@ struct AnalysisResult {
   long riccati_solves = 0;
   MatrixOdeStats stats;
   double seconds = 0.0;
+  double sampled_lower = 0.0;  // best sampled static member (0: not computed)
+  int restarts = 0;            // optimiser restarts after a large gap to sampled_lower
+  std::string warning;         // a bound still far above sampled_lower after the restarts
 };
 
+// The analysis of a problem. A set that is {Delta = 0} (every block bounded by 0) is analysed as
+// the nominal problem d -> e.
 AnalysisResult analyse(const AnalysisProblem& problem);
+
+// A lower bound of the robust gain (L2-to-Euclidean metric): the largest exact (Gramian) gain of
+// the plant closed with w_k = delta_k E v_k, delta_k = lo_k + f (hi_k - lo_k) of each block's
+// static gains (IqcBlock::static_gains) for `samples` fractions f in [0, 1], and with every block
+// at either end of its range when there are 2 to 4 blocks. Loops that are not well posed
+// (I - Delta D_vw singular) are skipped.
+struct SampledLowerBound {
+  double gamma = 0.0;
+  std::vector<double> deltas;  // one per block, of the best sample
+  int samples = 0;             // closed loops evaluated
+};
+SampledLowerBound sampled_lower_bound(const AnalysisProblem& problem, int samples);
+
+// The nominal part of a problem: the plant from d to e, no uncertainty.
+AnalysisProblem nominal_part(const AnalysisProblem& problem);
 
 // Gain for one fixed multiplier (theta in search coordinates), by bisection.
 BisectionResult gain_for_multiplier(const AnalysisProblem& problem, const LtvSystem& H,

@@ -336,6 +336,7 @@ class SectorBlock final : public IqcBlock {
     return M;
   }
   bool contains_zero() const override { return alpha_ <= 0.0 && beta_ >= 0.0; }
+  std::pair<double, double> static_gains() const override { return {alpha_, beta_}; }
   nlohmann::json describe(const double* theta) const override {
     const Eigen::VectorXd l = lambdas(theta);
     return {{"class", class_name()},
@@ -529,6 +530,13 @@ nlohmann::json IqcMultiplier::describe(const std::vector<double>& theta) const {
 bool IqcMultiplier::contains_zero() const {
   for (const auto& b : blocks_)
     if (!b->contains_zero()) return false;
+  return true;
+}
+
+bool IqcMultiplier::is_zero() const {
+  if (blocks_.empty()) return false;
+  for (const auto& b : blocks_)
+    if (!b->has_bound() || b->bound() != 0.0) return false;
   return true;
 }
 

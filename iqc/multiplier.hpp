@@ -12,6 +12,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "iqc/ltv_system.hpp"
@@ -71,6 +72,12 @@ class IqcBlock {
   [[nodiscard]] virtual bool contains_zero() const { return true; }
   [[nodiscard]] virtual double bound() const { return 0.0; }
   virtual void set_bound(double /*b*/) {}
+  // The range [lo, hi] of static gains delta for which w = delta E v (E: ones on the main
+  // diagonal, norm 1) belongs to the set: the cheap members of the set that the analysis samples
+  // for a lower bound (analysis.hpp, sampled_lower_bound).
+  [[nodiscard]] virtual std::pair<double, double> static_gains() const {
+    return {-bound(), bound()};
+  }
   // The multiplier at theta in physical terms (class, bound, X, ...).
   [[nodiscard]] virtual nlohmann::json describe(const double* theta) const = 0;
   [[nodiscard]] virtual std::unique_ptr<IqcBlock> clone() const = 0;
@@ -132,6 +139,8 @@ class IqcMultiplier {
   bool theta_from_linear(const std::vector<double>& y, std::vector<double>& theta) const;
   [[nodiscard]] const std::vector<std::unique_ptr<IqcBlock>>& blocks() const { return blocks_; }
   [[nodiscard]] bool contains_zero() const;
+  // Whether the set is {Delta = 0}: every block has a bound and it is 0.
+  [[nodiscard]] bool is_zero() const;
   // Sets the bound b of every block that has one; returns how many blocks changed.
   int set_bound(double b);
 

@@ -192,7 +192,7 @@ LoadedProblem load_problem(const std::string& path, const Overrides& overrides) 
     o.allow_only({"seed", "max_evaluations", "np_init_per_dim", "np_min", "p_best", "memory_size",
                   "archive_rate", "log10_range", "max_correlation", "stop_relative_spread",
                   "stall_generations", "seeded_stall_generations", "init_batch", "polish",
-                  "threads"});
+                  "threads", "lower_bound_samples", "restart_gap", "restarts"});
     s.optimizer.seed = static_cast<std::uint64_t>(o.integer("seed", 1));
     s.optimizer.max_evaluations = o.integer("max_evaluations", 0);
     s.optimizer.np_init_per_dim = o.integer("np_init_per_dim", 18);
@@ -216,6 +216,14 @@ LoadedProblem load_problem(const std::string& path, const Overrides& overrides) 
     if (s.optimizer.init_batch < 1)
       o.fail("init_batch", std::to_string(s.optimizer.init_batch), "at least 1");
     s.polish = o.flag("polish", s.polish);
+    s.lower_bound_samples = o.integer("lower_bound_samples", s.lower_bound_samples);
+    if (s.lower_bound_samples < 0 || s.lower_bound_samples > 1000)
+      o.fail("lower_bound_samples", std::to_string(s.lower_bound_samples),
+             "0 (no check) to 1000");
+    s.restart_gap = o.number_in("restart_gap", 0.0, 1e6, s.restart_gap);
+    s.restarts = o.integer("restarts", s.restarts);
+    if (s.restarts < 0 || s.restarts > 10)
+      o.fail("restarts", std::to_string(s.restarts), "an integer in [0, 10]");
     if (o.has("log10_range")) {
       const auto r = o.numbers("log10_range");
       if (r.size() != 2 || !(r[1] > r[0]))
