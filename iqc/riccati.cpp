@@ -130,8 +130,7 @@ RdeResult solve_rde(const LtvSystem& H, const ExtendedSizes& sizes, const Eigen:
   RiccatiOde ode(H, sizes, M, gamma, metric);
 
   // R < 0 on the horizon: at every grid point inside it, at both ends and at interval midpoints
-  // (R is quadratic in t between grid points, and constant for an LTI system). The largest
-  // |Cc'Mc Cc| found on the way sets the scale of P.
+  // (R is quadratic in t between grid points, and constant for an LTI system).
   std::vector<double> checks = {tf, t0};
   const auto& grid = H.time_s();
   if (!H.is_lti()) {
@@ -143,6 +142,19 @@ RdeResult solve_rde(const LtvSystem& H, const ExtendedSizes& sizes, const Eigen:
       }
     }
   }
+  // Scales: with r the reachable sizes of the states (the largest |x_i| a unit disturbance can
+  // cause), r_i r_j P_ij is the storage of the states that can occur, in units that do not depend
+  // on those of the states. Its performance part, the terminal |e(T)|^2 / gamma (or the running
+  // e'e / gamma of the L2 metric), is what the bound is made of: the absolute tolerances are a
+  // fraction of it. The multiplier's supply z'Mz can make P far larger (its size follows that of
+  // M, not gamma): the escape level is a multiple of the larger of the two.
+  const Eigen::VectorXd reach = options.state_scale.size() == n
+                                    ? options.state_scale
+                                    : reachable_state_scales(H, horizon, options.ode);
+  const auto scaled_max = [&](const Eigen::MatrixXd& Q) {
+    return (reach.asDiagonal() * Q * reach.asDiagonal()).cwiseAbs().maxCoeff();
+  };
+  double supply_scale = 0.0, performance_scale = 0.0;
   for (double t : checks) {
     RiccatiOde probe(H, sizes, M, gamma, metric);
     if (!probe.prepare(t)) {
@@ -150,6 +162,13 @@ RdeResult solve_rde(const LtvSystem& H, const ExtendedSizes& sizes, const Eigen:
       result.time_s = t;
       result.reason = at_time("R not negative definite", t);
       return result;
+    }
+    supply_scale = std::max(supply_scale, (tf - t0) * scaled_max(probe.q0()));
+    if (metric == Metric::kL2ToL2) {
+      const StateSpaceSample st = H.at(t);
+      const Eigen::MatrixXd Ce = st.C.bottomRows(sizes.ne);
+      performance_scale =
+          std::max(performance_scale, (tf - t0) * scaled_max(Ce.transpose() * Ce) / gamma);
     }
   }
 
@@ -159,28 +178,12 @@ RdeResult solve_rde(const LtvSystem& H, const ExtendedSizes& sizes, const Eigen:
     const auto Ce = s.C.bottomRows(sizes.ne);
     P.noalias() = Ce.transpose() * Ce / gamma;
   }
-  // Scales: with r the reachable sizes of the states (the largest |x_i| a unit disturbance can
-  // cause), r_i r_j P_ij is the storage of the states that can occur. The performance part of it,
-  // the terminal value |e(T)|^2 / gamma (or the running e'e / gamma of the L2 metric) of those
-  // states, does not depend on the units of the states nor on the size of the multiplier: the
-  // absolute tolerances are a fraction of it and the escape level a multiple.
-  const Eigen::VectorXd reach = options.state_scale.size() == n
-                                    ? options.state_scale
-                                    : reachable_state_scales(H, horizon, options.ode);
-  double storage_scale = (reach.asDiagonal() * P * reach.asDiagonal()).cwiseAbs().maxCoeff();
-  if (metric == Metric::kL2ToL2) {
-    for (double t : checks) {
-      const StateSpaceSample s = H.at(t);
-      const Eigen::MatrixXd Ce = s.C.bottomRows(sizes.ne) * reach.asDiagonal();
-      storage_scale =
-          std::max(storage_scale, (tf - t0) * (Ce.transpose() * Ce).cwiseAbs().maxCoeff() / gamma);
-    }
-  }
-  storage_scale = std::max(storage_scale, std::numeric_limits<double>::min());
+  performance_scale = std::max({performance_scale, scaled_max(P), std::numeric_limits<double>::min()});
   const Eigen::VectorXd inv_r = reach.cwiseInverse();
   MatrixOdeOptions ode_options = options.ode;
-  ode_options.abs_tol_matrix = (options.abs_tol_ratio * storage_scale) * inv_r * inv_r.transpose();
-  const double escape_level = options.escape_ratio * storage_scale;
+  ode_options.abs_tol_matrix =
+      (options.abs_tol_ratio * performance_scale) * inv_r * inv_r.transpose();
+  const double escape_level = options.escape_ratio * std::max(performance_scale, supply_scale);
   if (options.keep_trajectory) {
     result.trajectory.t_s.push_back(tf);
     result.trajectory.P.push_back(P);
@@ -190,10 +193,7 @@ RdeResult solve_rde(const LtvSystem& H, const ExtendedSizes& sizes, const Eigen:
       result.trajectory.t_s.push_back(t);
       result.trajectory.P.push_back(Pt);
     }
-    if (!((reach.asDiagonal() * Pt * reach.asDiagonal()).cwiseAbs().maxCoeff() <= escape_level)) {
-      return false;
-    }
-    return true;
+    return scaled_max(Pt) <= escape_level;  // false also for a non-finite P
   };
   const MatrixOdeResult r = integrate_matrix_ode(ode, tf, t0, P, ode_options, observer);
   result.stats = r.stats;

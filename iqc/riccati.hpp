@@ -46,13 +46,14 @@ std::string to_string(RdeStatus status);
 struct RdeOptions {
   MatrixOdeOptions ode;
   // P is measured in the scaled form r_i r_j P_ij, with r the reachable sizes of the states
-  // (gramian.hpp, reachable_state_scales), against the storage scale s: the largest scaled entry
-  // of P(T) = C2'C2 / gamma (L2 metric: of (T - t0) Ce'Ce / gamma). Neither depends on the units
-  // of the states or on the size of the multiplier (docs/iqc.md, Scaling).
-  // Finite escape: a scaled entry above escape_ratio * s. Declaring escape early only makes the
-  // bound conservative.
+  // (gramian.hpp, reachable_state_scales), against two scales that do not depend on the units of
+  // the states: the performance scale s_e, the largest scaled entry of P(T) = C2'C2 / gamma (L2
+  // metric: of (T - t0) Ce'Ce / gamma), and the supply scale s_z, that of (T - t0) Cc'Mc Cc,
+  // which follows the size of the multiplier (docs/iqc.md, Scaling).
+  // Finite escape: a scaled entry above escape_ratio * max(s_e, s_z). Declaring escape early
+  // only makes the bound conservative.
   double escape_ratio = 1e10;
-  // Absolute tolerance of each entry of P: abs_tol_ratio * s / (r_i r_j).
+  // Absolute tolerance of each entry of P: abs_tol_ratio * s_e / (r_i r_j).
   double abs_tol_ratio = 1e-8;
   Eigen::VectorXd state_scale;  // r; empty: computed by solve_rde (one Gramian integration)
   bool keep_trajectory = false;
