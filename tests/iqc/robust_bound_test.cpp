@@ -253,6 +253,55 @@ TEST(RobustBound, SweepNonDecreasingAndThreadIndependent) {
   EXPECT_LE(a[0].gamma, a[2].gamma);
 }
 
+// The library's cheap lower bound closes the loop itself; this test closes it with its own code.
+TEST(RobustBound, SampledLowerBoundIsTheBestClosedStaticLoop) {
+  const double b = 0.5;
+  const AnalysisProblem p = problem(b);
+  const SampledLowerBound lower = sampled_lower_bound(p, 9);
+  double best = 0.0;
+  for (int i = 0; i < 9; ++i) {
+    const double delta = -b + 2.0 * b * i / 8.0;
+    best = std::max(best, nominal_gain_euclidean(closed_loop(p.plant, delta, 0.0), {0, 1, 0, 1},
+                                                 p.horizon, {})
+                              .gamma);
+  }
+  EXPECT_EQ(lower.samples, 9);
+  EXPECT_NEAR(lower.gamma, best, 1e-9 * best);
+  ASSERT_EQ(lower.deltas.size(), 1U);
+  EXPECT_LE(std::abs(lower.deltas[0]), b);
+}
+
+// An optimiser confined to multipliers far too small (w nearly free) ends far above the sampled
+// static members: it starts again, and a bound still far above them carries a warning. The same
+// search on the full box is within the gap and neither restarts nor warns.
+TEST(RobustBound, StuckOptimiserIsRestartedAndReported) {
+  AnalysisProblem stuck = problem(0.5);
+  PdParameterisation pd;
+  pd.reference = 0.3;
+  pd.log10_lower = -3.0;
+  pd.log10_upper = -2.5;
+  stuck.uncertainty = IqcMultiplier();
+  stuck.uncertainty.add(make_dynamic_lti_block(1, 1, 0.5, BasisKind::kAllPass, 1, -1.0, pd));
+  const AnalysisResult r = analyse(stuck);
+  ASSERT_TRUE(r.feasible) << r.reason;
+  EXPECT_GT(r.gamma, r.sampled_lower * (1.0 + stuck.settings.restart_gap));
+  EXPECT_EQ(r.restarts, 1);
+  EXPECT_FALSE(r.warning.empty());
+
+  stuck.settings.restarts = 0;
+  const AnalysisResult once = analyse(stuck);
+  EXPECT_EQ(once.restarts, 0);
+  EXPECT_FALSE(once.warning.empty());
+  EXPECT_GT(once.riccati_solves, 0);
+  EXPECT_LT(once.riccati_solves, r.riccati_solves);
+
+  const AnalysisResult fine = analyse(problem(0.5));
+  ASSERT_TRUE(fine.feasible);
+  EXPECT_EQ(fine.restarts, 0);
+  EXPECT_TRUE(fine.warning.empty()) << fine.warning;
+  EXPECT_LE(fine.gamma, fine.sampled_lower * (1.0 + stuck.settings.restart_gap));
+}
+
 TEST(RobustBound, LargeBoundIsInfeasibleWithReason) {
   const AnalysisResult r = analyse(problem(20.0));
   EXPECT_FALSE(r.feasible);

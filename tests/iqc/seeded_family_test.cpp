@@ -27,6 +27,7 @@ constexpr double kFinalTol = 2e-5;        // twice the final search tolerance (1
 constexpr double kSmallBoundTol = 1e-3;   // b = 0.001 against the nominal gain
 constexpr double kMonotoneSlack = 2e-3;   // member resolution between neighbouring b
 constexpr double kInvarianceTol = 5e-4;   // same system in other state coordinates
+constexpr double kGramianTol = 1e-6;      // its nominal gain, integrated at rtol 1e-7
 constexpr double kHorizonS = 3.0;
 
 struct Family {
@@ -132,6 +133,7 @@ TEST_P(SeededFamily, NominalAtZeroMonotoneAboveSamplesAndCoordinateFree) {
       const AnalysisResult other = analyse(problem(sys.balanced, b));
       ASSERT_TRUE(other.feasible) << other.reason;
       EXPECT_NEAR(other.gamma, r.gamma, kInvarianceTol * r.gamma) << "n = " << n;
+      EXPECT_NEAR(other.nominal_gamma, r.nominal_gamma, kGramianTol * r.nominal_gamma);
     }
     std::printf("[ measured ] n = %d, b = %.3f: bound %.6f, nominal %.6f, best static %.6f, "
                 "%ld solves, %.2f s\n",

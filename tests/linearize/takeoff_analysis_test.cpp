@@ -3,7 +3,8 @@
 //   Gramian) equals the adjoint Gramian value computed here;
 // - the reduced model's response to test inputs stays within the reported error envelope of the
 //   full model's response (simulations against the Gramian bound);
-// - the wind scaling covers every gust of the campaign (time-domain quadrature of the gusts).
+// - the wind scaling covers every gust of the campaign (time-domain quadrature of the gusts);
+// - the IQC bound of the unreduced export agrees with the order-12 model's within 1 %.
 #include "linearize/takeoff_analysis.hpp"
 
 #include <gtest/gtest.h>
@@ -11,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "iqc/analysis.hpp"
 #include "iqc/gramian.hpp"
 #include "iqc/problem_file.hpp"
 #include "linearize_test_support.hpp"
@@ -68,6 +70,38 @@ TEST(TakeoffAnalysis, ProblemFileLoadsAndItsNominalGainIsTheGramianValue) {
   EXPECT_TRUE(std::isfinite(ng.gamma));
   EXPECT_GT(ng.gamma, 0.0);
   EXPECT_NEAR(ng.gamma, a.nominal_gain.gain, kGainRelTol * a.nominal_gain.gain);
+}
+
+// The IQC bound of the unreduced export (what a user gets without --order) agrees with that of
+// the order-12 model within their reduction error: on the stiff, badly scaled full model an
+// absolute tolerance tied to the size of the multiplier once gave five times the bound (b = 0.1:
+// 16.8 against 3.10).
+TEST(TakeoffAnalysis, UnreducedBoundAgreesWithTheReducedOne) {
+  constexpr double kModelsAgree = 0.01;  // bounds of the two models (reduction error 0.35 %)
+  auto bound_of = [](int order, const std::string& name) {
+    TakeoffAnalysisSettings s;
+    s.order = order;
+    s.wind.campaign_file = campaign_for_scenario(takeoff_file());
+    const TakeoffAnalysis a = analyse_takeoff(sim::load_scenario(takeoff_file()), s);
+    EXPECT_TRUE(a.ok) << a.reason;
+    const auto dir = std::filesystem::temp_directory_path() / name;
+    std::filesystem::remove_all(dir);
+    write_takeoff_analysis(a, s, dir.string());
+    iqc::AnalysisProblem p = iqc::load_problem((dir / "problem.yaml").string()).problem;
+    p.uncertainty.set_bound(0.1);
+    p.settings.optimizer.threads = 2;
+    return iqc::analyse(p);
+  };
+  const iqc::AnalysisResult full = bound_of(0, "hale_unreduced_bound");
+  const iqc::AnalysisResult reduced = bound_of(12, "hale_order12_bound");
+  ASSERT_TRUE(full.feasible) << full.reason;
+  ASSERT_TRUE(reduced.feasible) << reduced.reason;
+  EXPECT_GE(full.gamma, full.nominal_gamma);
+  EXPECT_GE(full.gamma, full.sampled_lower);
+  EXPECT_NEAR(full.gamma, reduced.gamma, kModelsAgree * reduced.gamma);
+  EXPECT_TRUE(full.warning.empty()) << full.warning;
+  std::printf("[ measured ] b = 0.1: unreduced %.6f (%ld solves, %.1f s), order 12 %.6f\n",
+              full.gamma, full.riccati_solves, full.seconds, reduced.gamma);
 }
 
 TEST(TakeoffAnalysis, ReducedResponseStaysWithinTheReportedError) {
