@@ -64,14 +64,16 @@ bool close_static(const AnalysisProblem& p, const Eigen::MatrixXd& Delta, LtvSys
   const int nw = p.nw, nv = p.nv, nd = p.nd(), ne = p.ne();
   std::vector<StateSpaceSample> out;
   for (const auto& s : p.plant.samples()) {
-    const Eigen::MatrixXd I_minus = Eigen::MatrixXd::Identity(nw, nw) - Delta * s.D.topLeftCorner(nv, nw);
+    const Eigen::MatrixXd I_minus =
+        Eigen::MatrixXd::Identity(nw, nw) - Delta * s.D.topLeftCorner(nv, nw);
     const Eigen::FullPivLU<Eigen::MatrixXd> lu(I_minus);
     if (!lu.isInvertible() || lu.rcond() < 1e-12) return false;
     const Eigen::MatrixXd L = lu.solve(Delta);
     const Eigen::MatrixXd Cv = s.C.topRows(nv), Dvd = s.D.topRightCorner(nv, nd);
     const Eigen::MatrixXd Bw = s.B.leftCols(nw), Dew = s.D.bottomLeftCorner(ne, nw);
     out.push_back({s.A + Bw * L * Cv, s.B.rightCols(nd) + Bw * L * Dvd,
-                   s.C.bottomRows(ne) + Dew * L * Cv, s.D.bottomRightCorner(ne, nd) + Dew * L * Dvd});
+                   s.C.bottomRows(ne) + Dew * L * Cv,
+                   s.D.bottomRightCorner(ne, nd) + Dew * L * Dvd});
   }
   closed = LtvSystem(p.plant.time_s(), out);
   return true;
@@ -125,7 +127,8 @@ SampledLowerBound sampled_lower_bound(const AnalysisProblem& p, int samples) {
     }
   std::vector<double> gains(sets.size(), -1.0);
   const long n = static_cast<long>(sets.size());
-  const int threads = p.settings.optimizer.threads > 0 ? p.settings.optimizer.threads : omp_get_max_threads();
+  const int threads =
+      p.settings.optimizer.threads > 0 ? p.settings.optimizer.threads : omp_get_max_threads();
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (long i = 0; i < n; ++i) {
     const auto& d = sets[static_cast<std::size_t>(i)];
@@ -139,8 +142,8 @@ SampledLowerBound sampled_lower_bound(const AnalysisProblem& p, int samples) {
     }
     LtvSystem closed;
     if (!close_static(p, Delta, closed)) continue;
-    const NominalGain g = nominal_gain_euclidean(closed, {0, p.nd(), 0, p.ne()}, p.horizon,
-                                                 p.settings.gramian);
+    const NominalGain g =
+        nominal_gain_euclidean(closed, {0, p.nd(), 0, p.ne()}, p.horizon, p.settings.gramian);
     if (g.gramian.ok && std::isfinite(g.gamma)) gains[static_cast<std::size_t>(i)] = g.gamma;
   }
   for (std::size_t i = 0; i < sets.size(); ++i) {
@@ -157,9 +160,10 @@ SampledLowerBound sampled_lower_bound(const AnalysisProblem& p, int samples) {
 AnalysisResult analyse(const AnalysisProblem& p) {
   if (p.uncertainty.is_zero()) {
     AnalysisResult r = analyse_once(nominal_part(p));
-    r.multiplier = p.uncertainty.describe(std::vector<double>(
-        static_cast<std::size_t>(p.uncertainty.num_parameters()), 0.0));
-    r.theta.clear();
+    r.multiplier = nlohmann::json::array();
+    for (const auto& b : p.uncertainty.blocks())
+      r.multiplier.push_back(
+          {{"class", b->class_name()}, {"bound", 0.0}, {"analysed_as", "nominal (Delta = 0)"}});
     return r;
   }
   AnalysisResult out = analyse_once(p);
@@ -190,7 +194,8 @@ AnalysisResult analyse(const AnalysisProblem& p) {
     w.precision(4);
     w << "the bound is " << 100.0 * (out.gamma / lower.gamma - 1.0)
       << " % above the best sampled static member of the set (" << lower.gamma << ") after "
-      << out.restarts << " restart(s): the optimiser may have stopped in a poor valley, or the IQC "
+      << out.restarts
+      << " restart(s): the optimiser may have stopped in a poor valley, or the IQC "
          "relaxation (or a dynamic member) lies this far above the static members";
     out.warning = w.str();
   }
@@ -464,8 +469,8 @@ BisectionResult verify_multiplier(const AnalysisProblem& p, const std::vector<do
   BisectionOptions fine = p.settings.bisection;
   fine.rel_tol = p.settings.final_rel_tol;
   const RdeOptions rde = scaled_rde(p, H);
-  return search_gamma(
-      [&](double g) { return solve_rde(H, sz, M, g, p.metric, p.horizon, rde); }, start, fine);
+  return search_gamma([&](double g) { return solve_rde(H, sz, M, g, p.metric, p.horizon, rde); },
+                      start, fine);
 }
 
 std::vector<AnalysisResult> sweep_bound(const AnalysisProblem& base,
@@ -608,7 +613,8 @@ nlohmann::json to_json(const AnalysisResult& r, const AnalysisProblem& p) {
   j["optimizer_riccati_solves"] = r.optimizer_solves;
   j["polish_riccati_solves"] = r.polish_solves;
   j["riccati_solves"] = r.riccati_solves;
-  j["sampled_lower_bound"] = r.sampled_lower > 0.0 ? nlohmann::json(r.sampled_lower) : nlohmann::json(nullptr);
+  j["sampled_lower_bound"] =
+      r.sampled_lower > 0.0 ? nlohmann::json(r.sampled_lower) : nlohmann::json(nullptr);
   j["restarts"] = r.restarts;
   j["warning"] = r.warning.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.warning);
   j["seconds"] = r.seconds;

@@ -218,8 +218,7 @@ LoadedProblem load_problem(const std::string& path, const Overrides& overrides) 
     s.polish = o.flag("polish", s.polish);
     s.lower_bound_samples = o.integer("lower_bound_samples", s.lower_bound_samples);
     if (s.lower_bound_samples < 0 || s.lower_bound_samples > 1000)
-      o.fail("lower_bound_samples", std::to_string(s.lower_bound_samples),
-             "0 (no check) to 1000");
+      o.fail("lower_bound_samples", std::to_string(s.lower_bound_samples), "0 (no check) to 1000");
     s.restart_gap = o.number_in("restart_gap", 0.0, 1e6, s.restart_gap);
     s.restarts = o.integer("restarts", s.restarts);
     if (s.restarts < 0 || s.restarts > 10)

@@ -178,7 +178,8 @@ RdeResult solve_rde(const LtvSystem& H, const ExtendedSizes& sizes, const Eigen:
     const auto Ce = s.C.bottomRows(sizes.ne);
     P.noalias() = Ce.transpose() * Ce / gamma;
   }
-  performance_scale = std::max({performance_scale, scaled_max(P), std::numeric_limits<double>::min()});
+  performance_scale =
+      std::max({performance_scale, scaled_max(P), std::numeric_limits<double>::min()});
   const Eigen::VectorXd inv_r = reach.cwiseInverse();
   MatrixOdeOptions ode_options = options.ode;
   ode_options.abs_tol_matrix =

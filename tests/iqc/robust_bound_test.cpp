@@ -261,9 +261,9 @@ TEST(RobustBound, SampledLowerBoundIsTheBestClosedStaticLoop) {
   double best = 0.0;
   for (int i = 0; i < 9; ++i) {
     const double delta = -b + 2.0 * b * i / 8.0;
-    best = std::max(best, nominal_gain_euclidean(closed_loop(p.plant, delta, 0.0), {0, 1, 0, 1},
-                                                 p.horizon, {})
-                              .gamma);
+    best = std::max(
+        best, nominal_gain_euclidean(closed_loop(p.plant, delta, 0.0), {0, 1, 0, 1}, p.horizon, {})
+                  .gamma);
   }
   EXPECT_EQ(lower.samples, 9);
   EXPECT_NEAR(lower.gamma, best, 1e-9 * best);

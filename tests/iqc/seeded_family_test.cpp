@@ -9,9 +9,8 @@
 // - it does not depend on the state coordinates (the same system without the scaling).
 // With tolerances tied to the size of the multiplier or to the units of the states, an engine
 // declares false escapes on such systems and these checks fail.
-#include <gtest/gtest.h>
-
 #include <Eigen/LU>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <complex>
@@ -23,11 +22,11 @@
 namespace hale::iqc {
 namespace {
 
-constexpr double kFinalTol = 2e-5;        // twice the final search tolerance (1e-5)
-constexpr double kSmallBoundTol = 1e-3;   // b = 0.001 against the nominal gain
-constexpr double kMonotoneSlack = 2e-3;   // member resolution between neighbouring b
-constexpr double kInvarianceTol = 5e-4;   // same system in other state coordinates
-constexpr double kGramianTol = 1e-6;      // its nominal gain, integrated at rtol 1e-7
+constexpr double kFinalTol = 2e-5;       // twice the final search tolerance (1e-5)
+constexpr double kSmallBoundTol = 1e-3;  // b = 0.001 against the nominal gain
+constexpr double kMonotoneSlack = 2e-3;  // member resolution between neighbouring b
+constexpr double kInvarianceTol = 5e-4;  // same system in other state coordinates
+constexpr double kGramianTol = 1e-6;     // its nominal gain, integrated at rtol 1e-7
 constexpr double kHorizonS = 3.0;
 
 struct Family {
@@ -83,8 +82,7 @@ Family make_system(int n, std::uint64_t seed) {
     plain.push_back({A_at(t), B, C, Eigen::MatrixXd::Zero(2, 2)});
   }
   LtvSystem balanced(times, plain);
-  const double nominal =
-      nominal_gain_euclidean(balanced, {1, 1, 1, 1}, {0.0, kHorizonS}, {}).gamma;
+  const double nominal = nominal_gain_euclidean(balanced, {1, 1, 1, 1}, {0.0, kHorizonS}, {}).gamma;
   for (auto& s : plain) s.C.row(1) /= nominal;
   balanced = LtvSystem(times, plain);
   std::vector<StateSpaceSample> scaled;
@@ -135,9 +133,10 @@ TEST_P(SeededFamily, NominalAtZeroMonotoneAboveSamplesAndCoordinateFree) {
       EXPECT_NEAR(other.gamma, r.gamma, kInvarianceTol * r.gamma) << "n = " << n;
       EXPECT_NEAR(other.nominal_gamma, r.nominal_gamma, kGramianTol * r.nominal_gamma);
     }
-    std::printf("[ measured ] n = %d, b = %.3f: bound %.6f, nominal %.6f, best static %.6f, "
-                "%ld solves, %.2f s\n",
-                n, b, r.gamma, r.nominal_gamma, r.sampled_lower, r.riccati_solves, r.seconds);
+    std::printf(
+        "[ measured ] n = %d, b = %.3f: bound %.6f, nominal %.6f, best static %.6f, "
+        "%ld solves, %.2f s\n",
+        n, b, r.gamma, r.nominal_gamma, r.sampled_lower, r.riccati_solves, r.seconds);
     previous = r.gamma;
   }
 }
