@@ -15,6 +15,13 @@ option(HALE_TSAN "Build with ThreadSanitizer (OpenMP paths)" OFF)
 option(HALE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(HALE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(HALE_WITH_MPI "Build the MPI campaign runner" OFF)
+# x86-64-v3 (AVX2, FMA) for every target when the build machine runs it: one setting for all, so
+# that Eigen's alignment and vectorisation agree across the libraries. A Riccati solve of the
+# unreduced HALE model is about 1.6 times faster (docs/iqc.md, Measurements). A fixed ISA level
+# rather than -march=native: every x86-64-v3 machine computes the same bits (and GCC 12 warns
+# falsely inside Eigen's AVX-512 kernels). OFF for binaries that must run on older processors;
+# results then differ in the last bits.
+option(HALE_X86_64_V3 "Compile for x86-64-v3 (AVX2, FMA) when the build machine supports it" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -24,6 +31,20 @@ find_package(OpenMP REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+
+if(HALE_X86_64_V3)
+  include(CheckCXXSourceRuns)
+  set(CMAKE_REQUIRED_FLAGS -march=x86-64-v3)
+  check_cxx_source_runs([=[
+    int main() {
+      __builtin_cpu_init();
+      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") ? 0 : 1;
+    }]=] HALE_CPU_RUNS_X86_64_V3)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(HALE_CPU_RUNS_X86_64_V3)
+    add_compile_options(-march=x86-64-v3)
+  endif()
+endif()
 
 # Warning and sanitizer flags shared by every target of the project.
 add_library(hale_options INTERFACE)

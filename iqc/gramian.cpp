@@ -33,20 +33,57 @@ class LyapunovOde final : public MatrixOde {
   Eigen::MatrixXd AW_;
 };
 
+// W' = AW + WA' + Bd Bd' from W(t0) = 0; without per-entry tolerances, one absolute tolerance
+// for every entry from the size of the input (W grows like Bd Bd' times the horizon). The
+// largest diagonal over the steps is collected in `largest`.
+MatrixOdeResult integrate_gramian(const LtvSystem& G, const ChannelSelection& channels,
+                                  const Horizon& horizon, const MatrixOdeOptions& options,
+                                  Eigen::MatrixXd& W, Eigen::VectorXd& largest) {
+  LyapunovOde ode(G, channels);
+  W = Eigen::MatrixXd::Zero(G.nx(), G.nx());
+  MatrixOdeOptions opt = options;
+  if (opt.abs_tol_matrix.size() == 0) {
+    const StateSpaceSample s0 = G.at(horizon.t0_s);
+    const double scale =
+        std::max(s0.B.middleCols(channels.input_first, channels.input_count).squaredNorm(), 1e-300);
+    opt.abs_tol = options.rel_tol * 1e-3 * scale * (horizon.tf_s - horizon.t0_s);
+  }
+  largest = Eigen::VectorXd::Zero(G.nx());
+  return integrate_matrix_ode(ode, horizon.t0_s, horizon.tf_s, W, opt,
+                              [&](double, const Eigen::MatrixXd& Wt) {
+                                largest = largest.cwiseMax(Wt.diagonal());
+                                return true;
+                              });
+}
+
+// sqrt of the largest diagonal, floored at 1e-6 of its maximum (ones if nothing is reached).
+Eigen::VectorXd state_sizes(const Eigen::VectorXd& largest_diagonal) {
+  Eigen::VectorXd r = largest_diagonal.cwiseMax(0.0).cwiseSqrt();
+  const double top = r.allFinite() ? r.maxCoeff() : 0.0;
+  if (!(top > 0.0)) return Eigen::VectorXd::Ones(r.size());
+  return r.cwiseMax(1e-6 * top);
+}
+
 }  // namespace
 
 GramianResult controllability_gramian(const LtvSystem& G, const ChannelSelection& channels,
                                       const Horizon& horizon, const MatrixOdeOptions& options) {
+  // Two passes: the first, with one absolute tolerance, gives the size r_i each state reaches;
+  // the second resolves every entry to 1e-3 rel_tol of r_i r_j, so that states of very
+  // different units are integrated alike (the gain is then the same in any state coordinates).
   GramianResult out;
-  LyapunovOde ode(G, channels);
-  out.W = Eigen::MatrixXd::Zero(G.nx(), G.nx());
-  // Scale the absolute tolerance with the input: W grows like Bd Bd' times the horizon.
+  Eigen::VectorXd largest;
   MatrixOdeOptions opt = options;
-  const StateSpaceSample s0 = G.at(horizon.t0_s);
-  const double scale =
-      std::max(s0.B.middleCols(channels.input_first, channels.input_count).squaredNorm(), 1e-300);
-  opt.abs_tol = options.rel_tol * 1e-3 * scale * (horizon.tf_s - horizon.t0_s);
-  const auto r = integrate_matrix_ode(ode, horizon.t0_s, horizon.tf_s, out.W, opt, {});
+  opt.abs_tol_matrix.resize(0, 0);
+  MatrixOdeResult r = integrate_gramian(G, channels, horizon, opt, out.W, largest);
+  if (r.outcome == MatrixOdeOutcome::kReachedEnd) {
+    const Eigen::VectorXd sizes = state_sizes(largest);
+    opt.abs_tol_matrix = (options.rel_tol * 1e-3) * sizes * sizes.transpose();
+    const MatrixOdeStats first = r.stats;
+    r = integrate_gramian(G, channels, horizon, opt, out.W, largest);
+    r.stats.steps += first.steps;
+    r.stats.rhs_evals += first.rhs_evals;
+  }
   out.stats = r.stats;
   out.ok = r.outcome == MatrixOdeOutcome::kReachedEnd;
   out.reason = r.reason;
@@ -56,23 +93,12 @@ GramianResult controllability_gramian(const LtvSystem& G, const ChannelSelection
 
 Eigen::VectorXd reachable_state_scales(const LtvSystem& G, const Horizon& horizon,
                                        const MatrixOdeOptions& options) {
-  const ChannelSelection all{0, static_cast<int>(G.nu()), 0, 0};
-  LyapunovOde ode(G, all);
-  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(G.nx(), G.nx());
+  Eigen::MatrixXd W;
+  Eigen::VectorXd largest;
   MatrixOdeOptions opt = options;
-  const double scale = std::max(G.at(horizon.t0_s).B.squaredNorm(), 1e-300);
-  opt.abs_tol = options.rel_tol * 1e-3 * scale * (horizon.tf_s - horizon.t0_s);
   opt.abs_tol_matrix.resize(0, 0);
-  Eigen::VectorXd largest = Eigen::VectorXd::Zero(G.nx());
-  integrate_matrix_ode(ode, horizon.t0_s, horizon.tf_s, W, opt,
-                       [&](double, const Eigen::MatrixXd& Wt) {
-                         largest = largest.cwiseMax(Wt.diagonal());
-                         return true;
-                       });
-  Eigen::VectorXd r = largest.cwiseMax(0.0).cwiseSqrt();
-  const double top = r.allFinite() ? r.maxCoeff() : 0.0;
-  if (!(top > 0.0)) return Eigen::VectorXd::Ones(G.nx());
-  return r.cwiseMax(1e-6 * top);
+  integrate_gramian(G, {0, static_cast<int>(G.nu()), 0, 0}, horizon, opt, W, largest);
+  return state_sizes(largest);
 }
 
 NominalGain nominal_gain_euclidean(const LtvSystem& G, const ChannelSelection& channels,

@@ -33,7 +33,8 @@ GramianResult controllability_gramian(const LtvSystem& G, const ChannelSelection
 // How large each state of G gets on the horizon: r_i = sqrt(max_t W_ii(t)) with W the
 // controllability Gramian of all inputs from W(t0) = 0, i.e. the largest |x_i(t)| any input of
 // unit L2 norm can cause. States no input reaches get 1e-6 of the largest r. The Riccati solver
-// scales its absolute tolerances by these (riccati.hpp).
+// scales its absolute tolerances by these (riccati.hpp); controllability_gramian resolves each
+// entry of W relative to the sizes of its own inputs' states the same way.
 Eigen::VectorXd reachable_state_scales(const LtvSystem& G, const Horizon& horizon,
                                        const MatrixOdeOptions& options);
 
