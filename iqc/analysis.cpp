@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "common/threads.hpp"
 #include "iqc/vector_ode.hpp"
 
 namespace hale::iqc {
@@ -127,8 +128,7 @@ SampledLowerBound sampled_lower_bound(const AnalysisProblem& p, int samples) {
     }
   std::vector<double> gains(sets.size(), -1.0);
   const long n = static_cast<long>(sets.size());
-  const int threads =
-      p.settings.optimizer.threads > 0 ? p.settings.optimizer.threads : omp_get_max_threads();
+  const int threads = bounded_threads(p.settings.optimizer.threads, omp_get_max_threads(), n);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (long i = 0; i < n; ++i) {
     const auto& d = sets[static_cast<std::size_t>(i)];

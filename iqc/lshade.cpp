@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "common/random.hpp"
+#include "common/threads.hpp"
 
 namespace hale::iqc {
 namespace {
@@ -49,7 +50,6 @@ LshadeResult lshade_minimize(const LazyObjective& objective, const std::vector<P
   const std::size_t D = box.size();
   LshadeResult result;
   RandomEngine rng = make_engine(opt.seed, 0, RandomStream::kOptimizer);
-  const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
 
   const int np_init =
       std::max(opt.np_init_per_dim * static_cast<int>(std::max<std::size_t>(D, 1)), opt.np_min);
@@ -71,6 +71,7 @@ LshadeResult lshade_minimize(const LazyObjective& objective, const std::vector<P
                           const std::vector<LazyValue>& parents) {
     std::vector<LazyValue> out(xs.size());
     const long n = static_cast<long>(xs.size());
+    const int threads = bounded_threads(opt.threads, omp_get_max_threads(), n);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
     for (long i = 0; i < n; ++i) {
       const auto k = static_cast<std::size_t>(i);
@@ -244,7 +245,6 @@ LshadeResult compass_polish(const PolishObjective& objective, const std::vector<
   result.generations = 0;
   const std::size_t D = box.size();
   if (D == 0 || !std::isfinite(start.best_value)) return result;
-  const int threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
   std::vector<PolishCoordinates> systems = coordinates;
   if (systems.empty()) {
     // The search coordinates, steps relative to the box widths.
@@ -295,6 +295,7 @@ LshadeResult compass_polish(const PolishObjective& objective, const std::vector<
     const double level = result.best_value * (1.0 - opt.rel_tol);
     std::vector<PolishProbe> probes(xs.size());
     const long n = static_cast<long>(xs.size());
+    const int threads = bounded_threads(opt.threads, omp_get_max_threads(), n);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
     for (long i = 0; i < n; ++i) {
       const auto k = static_cast<std::size_t>(i);
@@ -313,7 +314,8 @@ LshadeResult compass_polish(const PolishObjective& objective, const std::vector<
     const LazyValue parent{result.best_value, true, result.best_aux};
     std::vector<LazyValue> vals(winners.size());
     const long nw = static_cast<long>(winners.size());
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+    const int resolve_threads = bounded_threads(opt.threads, omp_get_max_threads(), nw);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(resolve_threads)
     for (long i = 0; i < nw; ++i) {
       const auto k = static_cast<std::size_t>(i);
       vals[k] = objective.resolve(xs[winners[k]], level, probes[winners[k]], parent);

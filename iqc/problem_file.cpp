@@ -203,6 +203,9 @@ LoadedProblem load_problem(const std::string& path, const Overrides& overrides) 
     s.optimizer.stop_relative_spread =
         o.number_in("stop_relative_spread", 0.0, 1.0, s.optimizer.stop_relative_spread);
     s.optimizer.threads = o.integer("threads", 0);
+    if (s.optimizer.threads < 0)
+      o.fail("threads", std::to_string(s.optimizer.threads),
+             "0 (the OpenMP default) or a count (bounded by the members and the processors)");
     s.optimizer.stall_generations = o.integer("stall_generations", s.optimizer.stall_generations);
     if (s.optimizer.stall_generations < 0)
       o.fail("stall_generations", std::to_string(s.optimizer.stall_generations),

@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "common/error.hpp"
+#include "common/threads.hpp"
 #include "montecarlo/sampling.hpp"
 
 namespace hale::mc {
@@ -130,8 +131,9 @@ std::int64_t CampaignRunner::run(const std::vector<std::int64_t>& indices) {
   std::atomic<bool> abort{false};
   std::exception_ptr fatal;
   std::int64_t done = 0;
-  const int threads = options_.threads > 0 ? options_.threads : omp_get_max_threads();
   const auto n = static_cast<std::int64_t>(indices.size());
+  const int threads =
+      bounded_threads(options_.threads, omp_get_max_threads(), static_cast<long>(n));
 
   // Dynamic schedule: run times differ (a diverging run ends early). Each record is independent
   // of the thread that computes it; the files are ordered by index at the end.

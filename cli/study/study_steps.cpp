@@ -10,12 +10,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
 #include "cli/takeoff_binding.hpp"
 #include "common/csv.hpp"
 #include "common/error.hpp"
+#include "common/threads.hpp"
 #include "iqc/analysis.hpp"
 #include "iqc/problem_file.hpp"
 #include "linearize/takeoff_analysis.hpp"
@@ -150,7 +152,7 @@ std::vector<json> bound_records(const iqc::AnalysisProblem& p, const std::vector
 
 int worker_count(const StepContext& x) {
   const int hw = static_cast<int>(std::thread::hardware_concurrency());
-  return x.threads > 0 ? x.threads : std::max(hw, 1);
+  return bounded_threads(x.threads, hw, std::numeric_limits<int>::max());
 }
 
 void write_records_csv(const std::string& path, const json& records) {

@@ -87,6 +87,10 @@ TEST(ProblemFile, BadInputsNameKeyAndExpectation) {
                      "uncertainty:\n  - {class: dynamic_lti, bound: 0.3, rho: 1.0}\n")
                 .find("rho"),
             std::string::npos);
+  EXPECT_NE(error_of(good_yaml() + "optimizer: {threads: -1}\n").find("optimizer.threads"),
+            std::string::npos);
+  EXPECT_NE(error_of(good_yaml() + "optimizer: {restarts: 11}\n").find("optimizer.restarts"),
+            std::string::npos);
   EXPECT_NE(error_of("system: small.mat\nchannels: {nw: 1, nv: 1}\nhorizon_s: [0, 2]\n"
                      "uncertainty:\n  - {class: wobbly, bound: 0.3}\n")
                 .find("one of: dynamic_lti"),

@@ -302,6 +302,19 @@ TEST(RobustBound, StuckOptimiserIsRestartedAndReported) {
   EXPECT_LE(fine.gamma, fine.sampled_lower * (1.0 + stuck.settings.restart_gap));
 }
 
+// 100000 threads (beyond what the OpenMP runtime can create) are bounded by the members and the
+// processors: the same bound as one thread.
+TEST(RobustBound, AbsurdThreadCountIsBounded) {
+  AnalysisProblem p = problem(0.3);
+  p.settings.optimizer.max_evaluations = 60;
+  const AnalysisResult one = analyse(p);
+  p.settings.optimizer.threads = 100000;
+  const AnalysisResult many = analyse(p);
+  ASSERT_TRUE(one.feasible);
+  EXPECT_EQ(many.gamma, one.gamma);
+  EXPECT_EQ(many.riccati_solves, one.riccati_solves);
+}
+
 TEST(RobustBound, LargeBoundIsInfeasibleWithReason) {
   const AnalysisResult r = analyse(problem(20.0));
   EXPECT_FALSE(r.feasible);

@@ -80,6 +80,18 @@ TEST(Engine, OneAndTwoThreadsWriteIdenticalBytes) {
   expect_same_files(one, two);
 }
 
+// A thread count far beyond the processors (the OpenMP runtime cannot create 100000 threads and
+// crashed) is bounded by the runs and the processors, and writes the same bytes.
+TEST(Engine, AbsurdThreadCountIsBoundedAndWritesTheSameBytes) {
+  const Campaign c = takeoff(12);
+  const std::string one = fresh_dir("threads_one");
+  const std::string many = fresh_dir("threads_many");
+  const RunFunction run = [](const RunCase& rc) { return testing::synthetic_takeoff(rc); };
+  ASSERT_EQ(run_campaign(c, run, options_for(one, 1)).state, CampaignState::kComplete);
+  ASSERT_EQ(run_campaign(c, run, options_for(many, 100000)).state, CampaignState::kComplete);
+  expect_same_files(one, many);
+}
+
 TEST(Engine, DivergedAndThrowingRunsAreRecordedAndTheOthersComplete) {
   const Campaign c = takeoff(20);
   const std::string dir = fresh_dir("failures");
