@@ -194,7 +194,7 @@ RdeResult solve_rde(const LtvSystem& H, const ExtendedSizes& sizes, const Eigen:
       result.trajectory.t_s.push_back(t);
       result.trajectory.P.push_back(Pt);
     }
-    return scaled_max(Pt) <= escape_level;  // false also for a non-finite P
+    return Pt.allFinite() && scaled_max(Pt) <= escape_level;
   };
   const MatrixOdeResult r = integrate_matrix_ode(ode, tf, t0, P, ode_options, observer);
   result.stats = r.stats;
