@@ -172,7 +172,6 @@ AnalysisResult analyse(const AnalysisProblem& p) {
     return out;
   const auto start = std::chrono::steady_clock::now();
   const SampledLowerBound lower = sampled_lower_bound(p, s.lower_bound_samples);
-  out.sampled_lower = lower.gamma;
   auto far_above = [&](const AnalysisResult& r) {
     return r.feasible && lower.gamma > 0.0 && r.gamma > lower.gamma * (1.0 + s.restart_gap);
   };
