@@ -36,7 +36,12 @@ int run_sim(const std::vector<std::string>& args) {
                 << result.end_time_s << " s\n";
     std::cout << "wrote " << out << "/timeseries.csv and " << out << "/summary.json\n";
   }
-  return 0;
+  if (result.status == hale::sim::RunStatus::kOk) return 0;
+  // Did not reach its end time: a result, not bad input; the outputs up to there are written.
+  std::cerr << "hale sim: the run ended with " << hale::sim::to_string(result.status) << " at t = "
+            << result.end_time_s << " s of " << scenario.end_s << " s"
+            << (result.reason.empty() ? "" : ": " + result.reason) << "\n";
+  return hale::cli::kExitRunFailed;
 }
 }  // namespace
 

@@ -1,7 +1,9 @@
 // Control-law regression: an unchanged law passes against its gold standard, a changed gain is
-// reported as a regression (exit 1), and a different time grid is bad input (exit 2).
+// reported as a regression (exit 1), and a different time grid is bad input (exit 2); a run that
+// ends early exits 4.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <sstream>
 
 #include "changed_gain.hpp"
@@ -30,6 +32,18 @@ TEST(Regress, UnchangedLawPassesAndChangedGainIsReported) {
   const CliResult grid = run_hale("regress --baseline " + base + " --run " + shorter + " " + kTolerance);
   EXPECT_EQ(grid.exit_code, 2) << grid.output;
   EXPECT_NE(grid.output.find("time grid"), std::string::npos) << grid.output;
+}
+
+// A run that does not reach its end time (here the airframe touches the ground) exits 4 with the
+// status and reason on stderr, and still writes its outputs up to there.
+TEST(Sim, RunThatEndsEarlyExitsNonZeroAndWritesItsOutputs) {
+  const std::string out = temp_dir("sim_ground_contact");
+  const CliResult r =
+      run_hale("sim --scenario data/scenarios/takeoff.yaml --set fcs.pitch.k_theta=40 --out " + out);
+  EXPECT_EQ(r.exit_code, 4) << r.output;
+  EXPECT_NE(r.output.find("ended with ground_contact"), std::string::npos) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(out + "/timeseries.csv"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/summary.json"));
 }
 
 // The committed gold standard (data/baselines/takeoff-nominal, regenerated and reviewed after an
