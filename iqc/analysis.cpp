@@ -224,7 +224,11 @@ BisectionResult gain_for_multiplier(const AnalysisProblem& p, const LtvSystem& H
   start.guess = guess;
   start.upper = upper_known;
   start.t0_s = p.horizon.t0_s;
-  return search_gamma([&](double g) { return solve_rde(H, sz, M, g, p.metric, p.horizon, rde); },
+  // The state sizes once for the whole search, as solve_rde would compute them for every solve.
+  RdeOptions scaled = rde;
+  if (scaled.state_scale.size() != H.nx())
+    scaled.state_scale = reachable_state_scales(H, p.horizon, rde.ode);
+  return search_gamma([&](double g) { return solve_rde(H, sz, M, g, p.metric, p.horizon, scaled); },
                       start, options);
 }
 

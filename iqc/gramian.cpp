@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "iqc/bisection.hpp"
 #include "iqc/vector_ode.hpp"
 
 namespace hale::iqc {
@@ -81,8 +82,7 @@ GramianResult controllability_gramian(const LtvSystem& G, const ChannelSelection
     opt.abs_tol_matrix = (options.rel_tol * 1e-3) * sizes * sizes.transpose();
     const MatrixOdeStats first = r.stats;
     r = integrate_gramian(G, channels, horizon, opt, out.W, largest);
-    r.stats.steps += first.steps;
-    r.stats.rhs_evals += first.rhs_evals;
+    accumulate(r.stats, first);
   }
   out.stats = r.stats;
   out.ok = r.outcome == MatrixOdeOutcome::kReachedEnd;
