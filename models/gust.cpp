@@ -32,7 +32,7 @@ double gust_l2_norm(double spatial_energy_m3ps2, double airspeed_mps) noexcept {
 }
 
 GustParams load_gust(const YamlMap& map, double heading_rad) {
-  map.allow_only({"gradient_m", "amplitude_mps", "energy_m3ps2", "start_s", "direction"});
+  map.allow_only({"gradient_m", "amplitude_mps", "energy_m3ps2", "start_s", "direction", "sign"});
   GustParams g;
   g.gradient_m = map.positive("gradient_m");
   const bool has_amplitude = map.has("amplitude_mps");
@@ -60,6 +60,10 @@ GustParams load_gust(const YamlMap& map, double heading_rad) {
     if (word == "head") g.direction_e = -forward_e;
     if (word == "tail") g.direction_e = forward_e;
   }
+  // A number rather than a word so that a campaign can draw it (a discrete dispersion of -1, 1).
+  const double sign = map.number("sign", 1.0);
+  if (sign != 1.0 && sign != -1.0) map.fail("sign", std::to_string(sign), "1 (along direction) or -1 (against it)");
+  g.direction_e *= sign;
   return g;
 }
 

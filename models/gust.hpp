@@ -33,8 +33,9 @@ struct GustParams {
 };
 
 // Keys: gradient_m, exactly one of amplitude_mps / energy_m3ps2, start_s, direction (up, down,
-// head, tail, or a 3-vector in NED that is normalised). head and tail are relative to the
-// heading_rad of the take-off run (0 = north): a head gust blows against the flight direction.
+// head, tail, or a 3-vector in NED that is normalised), sign (1, default, or -1: the gust blows
+// against `direction`; a campaign draws it to fly both directions). head and tail are relative to
+// the heading_rad of the take-off run (0 = north): a head gust blows against the flight direction.
 GustParams load_gust(const YamlMap& map, double heading_rad = 0.0);
 
 // Distance flown into the gust at constant airspeed, V (t - t_start); negative before the gust.

@@ -4,7 +4,9 @@
 name: takeoff
 description: >
   Paper Sec. IV.B: V_to +-1 m/s uniform; C_malpha and C_mq +-15 % normal (sigma 5 %, truncated at
-  3 sigma); 1-cos gust gradient H uniform 5-35 m at constant energy 1.2 (Eq. 17), from 8 s.
+  3 sigma); 1-cos gust gradient H uniform 5-35 m at constant energy 1.2 (Eq. 17), from 8 s;
+  the gust blows up or down with equal probability (the paper flies updrafts only; the downdraft
+  pushes the aircraft towards the ground, so both are flown).
 runs: 1000
 master_seed: 20250611
 scenario: ../scenarios/takeoff.yaml
@@ -42,6 +44,9 @@ dispersions:
     reference: absolute
     min: 5.0
     max: 35.0
+  - key: scenario.wind.gust.sign          # +1: along direction (up), -1: against it (down)
+    distribution: discrete
+    values: [1, -1]                       # equal weights
 
 deviation:
   channel: altitude_m      # dh(t) = h(t) - h_nom(t)

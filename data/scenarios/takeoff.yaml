@@ -17,7 +17,7 @@ timeline:
 mode: flight_path
 wind:
   enabled: false
-  gust: {gradient_m: 20.0, energy_m3ps2: 1.2, start_s: 8.0, direction: up}
+  gust: {gradient_m: 20.0, energy_m3ps2: 1.2, start_s: 8.0, direction: up, sign: 1}  # sign -1: down
 sensors:
   noise: true
   seed: 1

@@ -96,6 +96,15 @@ TEST(Gust, LoadsAmplitudeOrEnergyAndDirections) {
   EXPECT_NEAR((v.direction_e - Eigen::Vector3d(0.6, 0, -0.8)).norm(), 0.0, 1e-15);
 }
 
+TEST(Gust, SignMinusOneReversesTheDirection) {
+  // "up" with sign -1 is the downdraft "down" (NED +z); the amplitude keeps its energy.
+  const GustParams down = load_gust(YamlMap(
+      YAML::Load("{gradient_m: 10, energy_m3ps2: 1.2, start_s: 8, direction: up, sign: -1}"), "g.yaml"));
+  EXPECT_EQ(down.direction_e, Eigen::Vector3d(0, 0, 1));
+  EXPECT_NEAR(gust_spatial_energy(down.amplitude_mps, down.gradient_m), 1.2, 1e-14);
+  EXPECT_GT(gust_velocity_e(down, 10.0).z(), 0.0);  // mid-gust: blowing down
+}
+
 TEST(Gust, BadInputNamesTheKey) {
   const auto expect_key = [](const std::string& text, const std::string& key) {
     try {
@@ -116,6 +125,8 @@ TEST(Gust, BadInputNamesTheKey) {
              "wind.gust.direction");
   expect_key("{gradient_m: 10, amplitude_mps: 1, start_time: 8, direction: up}",
              "wind.gust.start_time");
+  expect_key("{gradient_m: 10, amplitude_mps: 1, start_s: 8, direction: up, sign: 0.5}",
+             "wind.gust.sign");
 }
 
 }  // namespace

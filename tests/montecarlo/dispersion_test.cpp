@@ -213,7 +213,7 @@ TEST(Sampling, ShippedTakeoffCampaignMatchesThePaper) {
   const Campaign c = load_campaign(std::string(HALE_SOURCE_DIR) + "/data/campaigns/takeoff.yaml",
                                    testing::synthetic_nominal);
   EXPECT_EQ(c.runs, 1000);
-  ASSERT_EQ(c.dispersions.size(), 4u);
+  ASSERT_EQ(c.dispersions.size(), 5u);
   double lo = 0.0;
   double hi = 0.0;
   value_range(c.dispersions[0], lo, hi);  // V_to +- 1 m/s
@@ -228,6 +228,15 @@ TEST(Sampling, ShippedTakeoffCampaignMatchesThePaper) {
   value_range(c.dispersions[3], lo, hi);  // H in [5, 35] m; 2 H_max = V_to * 7 s
   EXPECT_DOUBLE_EQ(lo, 5.0);
   EXPECT_DOUBLE_EQ(hi, 10.0 * 7.0 / 2.0);
+  // Both gust directions, equally likely: of 1000 runs, the downdrafts lie within 4 binomial
+  // standard deviations (sqrt(1000 / 4) = 15.8) of 500.
+  const Dispersion& sign = c.dispersions[4];
+  EXPECT_EQ(sign.key, "scenario.wind.gust.sign");
+  ASSERT_EQ(sign.values, (std::vector<double>{1.0, -1.0}));
+  EXPECT_EQ(sign.weights, (std::vector<double>{0.5, 0.5}));
+  int down = 0;
+  for (std::int64_t i = 0; i < c.runs; ++i) down += sample_values(c, i)[4] == -1.0 ? 1 : 0;
+  EXPECT_NEAR(down, 500, 4.0 * std::sqrt(250.0));
   ASSERT_EQ(c.reference.size(), 1u);
   EXPECT_EQ(c.reference[0].path, "scenario.wind.enabled");
   EXPECT_EQ(c.reference[0].value, "false");

@@ -339,7 +339,7 @@ TEST(Command, OnlyReproducesOneRunAndDryRunWritesTheSampledTable) {
   std::getline(table, header);
   EXPECT_EQ(header,
             "run_index,scenario.initial.veas_mps,aircraft.uncertainty.cm_alpha_factor,"
-            "aircraft.uncertainty.cm_q_factor,scenario.wind.gust.gradient_m");
+            "aircraft.uncertainty.cm_q_factor,scenario.wind.gust.gradient_m,scenario.wind.gust.sign");
   std::string row;
   for (int i = 0; i <= 17; ++i) std::getline(table, row);
   const auto record = nlohmann::json::parse(line);

@@ -31,6 +31,7 @@ const std::map<std::string, double>& synthetic_nominal_data() {
       {"scenario.initial.veas_mps", 10.0},       {"aircraft.uncertainty.cm_alpha_factor", 1.0},
       {"aircraft.uncertainty.cm_q_factor", 1.0}, {"scenario.wind.gust.gradient_m", 20.0},
       {"scenario.wind.gust.energy_m3ps2", 1.2},  {"scenario.wind.gust.start_s", 8.0},
+      {"scenario.wind.gust.sign", 1.0},
   };
   return data;
 }
@@ -61,6 +62,7 @@ RunResult synthetic_takeoff(const RunCase& c, const SyntheticOptions& options) {
   const double h_m = value_of(c, "scenario.wind.gust.gradient_m");
   const double energy = value_of(c, "scenario.wind.gust.energy_m3ps2");
   const double start_s = value_of(c, "scenario.wind.gust.start_s");
+  const double sign = value_of(c, "scenario.wind.gust.sign");
   const double u_ds = gust_amplitude_mps(energy, h_m);
   const double gain = 0.8 * cm_q / cm_alpha;  // stiffer pitch, less altitude lost
   const double release_s = 5.0;
@@ -76,7 +78,7 @@ RunResult synthetic_takeoff(const RunCase& c, const SyntheticOptions& options) {
     double h = t > release_s ? climb_mps * (t - release_s) : 0.0;
     const double tau = std::min(t - start_s, 2.0 * h_m / v_mps);
     if (wind_enabled(c) && tau > 0.0)
-      h -= gain * 0.5 * u_ds * (tau - h_m / (pi * v_mps) * std::sin(pi * v_mps * tau / h_m));
+      h -= sign * gain * 0.5 * u_ds * (tau - h_m / (pi * v_mps) * std::sin(pi * v_mps * tau / h_m));
     r.time_s[i] = t;
     altitude[i] = h;
     if (t >= release_s) min_after_release = std::min(min_after_release, h);
