@@ -1,5 +1,6 @@
 #include "linearize/analysis_loop.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/error.hpp"
@@ -136,27 +137,33 @@ StateSpace analysis_loop(const StateSpace& plant, const fcs::ContinuousLaw& law,
   return ic.build();
 }
 
-StateSpace close_constant_delta(const StateSpace& lft, double delta) {
-  HALE_DEMAND(std::abs(delta) < 1.0, "|delta| < 1 for a well-posed disk perturbation");
+StateSpace close_delta(const StateSpace& lft, const StateSpace& delta) {
+  HALE_DEMAND(delta.nu() == 1 && delta.ny() == 1, "a SISO Delta");
   const int w = lft.input(loop_channel::kW);
   const int v = lft.output(loop_channel::kV);
-  // w = delta v, v = C_v x + D_vw w + D_vr r  =>  w = delta (C_v x + D_vr r) / (1 - delta D_vw).
-  const double den = 1.0 - delta * lft.d(v, w);
-  HALE_DEMAND(std::abs(den) > 1e-12, "well-posed constant delta");
-  const Eigen::RowVectorXd kx = delta * lft.c.row(v) / den;
-  Eigen::RowVectorXd kr = delta * lft.d.row(v) / den;
-  kr(w) = 0.0;
-  std::vector<int> keep_in, keep_out;
-  for (int j = 0; j < lft.nu(); ++j)
-    if (j != w) keep_in.push_back(j);
-  for (int i = 0; i < lft.ny(); ++i)
-    if (i != v) keep_out.push_back(i);
-  StateSpace full = lft;
-  full.a += lft.b.col(w) * kx;
-  full.b += lft.b.col(w) * kr;
-  full.c += lft.d.col(w) * kx;
-  full.d += lft.d.col(w) * kr;
-  return full.channels(keep_in, keep_out);
+  Interconnection ic;
+  ic.add_block("loop", lft);
+  ic.add_block("delta", delta);
+  ic.connect(std::string("loop.") + loop_channel::kV, "delta." + delta.input_names[0]);
+  ic.connect("delta." + delta.output_names[0], std::string("loop.") + loop_channel::kW);
+  for (int j = 0; j < lft.nu(); ++j) {
+    const auto& name = lft.input_names[static_cast<std::size_t>(j)];
+    if (j != w) ic.external_input(name, "loop." + name);
+  }
+  for (int i = 0; i < lft.ny(); ++i) {
+    const auto& name = lft.output_names[static_cast<std::size_t>(i)];
+    if (i != v) ic.external_output(name, "loop." + name);
+  }
+  StateSpace closed = ic.build();
+  // The loop's states come first (block order): keep their names, as close_constant_delta did.
+  std::copy(lft.state_names.begin(), lft.state_names.end(), closed.state_names.begin());
+  return closed;
+}
+
+StateSpace close_constant_delta(const StateSpace& lft, double delta) {
+  HALE_DEMAND(std::abs(delta) < 1.0, "|delta| < 1 for a well-posed disk perturbation");
+  return close_delta(lft,
+                     static_gain(Eigen::MatrixXd::Constant(1, 1, delta), {"v_rad"}, {"w_rad"}));
 }
 
 }  // namespace hale::linearize

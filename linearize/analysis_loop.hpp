@@ -65,7 +65,14 @@ StateSpace law_block(const fcs::ContinuousLaw& law);
 StateSpace analysis_loop(const StateSpace& plant, const fcs::ContinuousLaw& law,
                          const models::SensorSuite& sensors, const LoopOptions& options);
 
-// Closes w = delta v on a kDiskLft loop with a constant delta (|delta| < 1), for checks.
+// Closes w = Delta v on a kDiskLft loop with a SISO state-space Delta (its only input reads v,
+// its only output drives w). The result keeps the loop's other inputs and outputs, and its states
+// under their names followed by Delta's as "delta.<name>". The simulator's counterpart is the
+// elevator disk element (sim/elevator_disk.hpp).
+StateSpace close_delta(const StateSpace& lft_loop, const StateSpace& delta);
+
+// Closes w = delta v on a kDiskLft loop with a constant delta (|delta| < 1), for checks: the
+// special case of close_delta with a static gain.
 StateSpace close_constant_delta(const StateSpace& lft_loop, double delta);
 
 }  // namespace hale::linearize

@@ -44,7 +44,7 @@ void read_solver(const YamlMap& top, Scenario& s) {
 Scenario read_settings(const std::string& path, YAML::Node root) {
   const YamlMap top(root, path);
   top.allow_only({"aircraft", "fcs", "initial", "timeline", "mode", "veas_ref_mps", "climb_rate_ref_mps",
-                  "wind", "sensors", "solver", "output", "envelope"});
+                  "wind", "sensors", "solver", "output", "envelope", "elevator_disk"});
   Scenario s;
   s.file = path;
   const YamlMap init = top.map("initial");
@@ -101,6 +101,7 @@ Scenario read_settings(const std::string& path, YAML::Node root) {
     s.max_alpha_rad = m.number_in("max_alpha_deg", 1.0, 90.0, s.max_alpha_rad / kDeg) * kDeg;
     s.max_airspeed_mps = m.number_in("max_airspeed_mps", 1.0, 1000.0, s.max_airspeed_mps);
   }
+  if (top.has("elevator_disk")) s.elevator_disk = load_elevator_disk(top.map("elevator_disk"));
   if (s.wind.turbulence) {
     // The turbulence time series covers the run at the take-off airspeed.
     auto& t = *s.wind.turbulence;
@@ -125,6 +126,9 @@ Scenario load_scenario_with(const std::string& path, const Overrides& scenario_o
   s.aircraft = std::move(aircraft);
   s.laws = std::move(laws);
   if (s.laws) s.sample_period_s = s.laws->sample_period_s;
+  if (s.elevator_disk && !s.laws)
+    throw InputError(path, "elevator_disk", "<map>",
+                     "flight-control laws (with fcs: none there is no elevator command to perturb)");
   return s;
 }
 

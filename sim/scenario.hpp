@@ -16,6 +16,7 @@
 #include "models/turbulence.hpp"
 #include "models/wind_series.hpp"
 #include "sim/cvode_integrator.hpp"
+#include "sim/elevator_disk.hpp"
 
 namespace hale::sim {
 
@@ -70,6 +71,9 @@ struct Scenario {
   // Stated physical envelope: leaving it ends the run with status "diverged".
   double max_alpha_rad = 0.6;
   double max_airspeed_mps = 60.0;
+  // The disk perturbation at the elevator input (sim/elevator_disk.hpp); needs laws. Absent (or
+  // `elevator_disk: ~` in the file): none.
+  std::optional<ElevatorDisk> elevator_disk;
 };
 
 // Throws InputError for an override whose path does not start with scenario., aircraft. or fcs.

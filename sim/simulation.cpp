@@ -1,11 +1,14 @@
 #include "sim/simulation.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <optional>
 #include <sstream>
 
+#include "common/error.hpp"
 #include "fcs/flight_control_computer.hpp"
 #include "models/sensor.hpp"
 #include "models/turbulence.hpp"
@@ -16,6 +19,7 @@ namespace {
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 using models::Control;
 using models::SensorChannel;
+constexpr auto kElevator = static_cast<std::size_t>(Control::kElevator);
 
 fcs::Measurements to_measurements(const models::SensorSample& s) {
   const auto at = [&](SensorChannel c) { return s[static_cast<std::size_t>(c)]; };
@@ -36,7 +40,8 @@ long to_tick(double time_s, double dt) { return std::lround(time_s / dt); }
 // The output channels and how each is computed from the current state.
 class Recorder {
 public:
-  Recorder(const Dynamics& d, bool with_fcs) : d_(d), with_fcs_(with_fcs) {
+  Recorder(const Dynamics& d, bool with_fcs, bool with_disk)
+      : d_(d), with_fcs_(with_fcs), with_disk_(with_disk) {
     names_ = {"time_s",          "x_e_m",          "altitude_m",      "veas_mps",       "tas_mps",
               "alpha_deg",       "beta_deg",       "pitch_deg",       "roll_deg",       "yaw_deg",
               "pitch_rate_dps",  "roll_rate_dps",  "yaw_rate_dps",    "flight_path_deg", "climb_rate_mps",
@@ -58,14 +63,18 @@ public:
       for (const auto& s : fcs::FlightControlComputer::signal_info())
         names_.push_back("fcs_" + std::string(s.name));  // FCS signal names carry their units
     for (int i = 0; i < d.layout().n_modes(); ++i) names_.push_back("eta" + std::to_string(i + 1));
+    if (with_disk_) names_.emplace_back("elevator_disk_input_deg");  // last: other lists unchanged
     xdot_ = Eigen::VectorXd::Zero(d.layout().size());
   }
 
   [[nodiscard]] const std::vector<std::string>& names() const { return names_; }
 
-  void record(double t, const Eigen::VectorXd& x, const ControlInputs& u, DynamicsContext& ctx,
-              const models::SensorSample& measured, const fcs::FlightControlComputer* fcc) {
-    d_.derivative(t, x, u, ctx, xdot_);
+  // u: the commands the FCS holds; applied: what the actuators receive (u but for the elevator
+  // disk's perturbation).
+  void record(double t, const Eigen::VectorXd& x, const ControlInputs& u, const ControlInputs& applied,
+              DynamicsContext& ctx, const models::SensorSample& measured,
+              const fcs::FlightControlComputer* fcc) {
+    d_.derivative(t, x, applied, ctx, xdot_);
     const auto& layout = d_.layout();
     const auto& rec = ctx.record;
     const Eigen::Matrix3d c_eb = Dynamics::body_to_earth(x);
@@ -93,6 +102,7 @@ public:
     if (with_fcs_ && fcc != nullptr)
       for (double s : fcc->signals()) row.push_back(s);
     for (int i = 0; i < layout.n_modes(); ++i) row.push_back(x(layout.eta() + i));
+    if (with_disk_) row.push_back(applied.surface_commands_rad[kElevator] * kRadToDeg);
     rows_.push_back(std::move(row));
   }
 
@@ -107,10 +117,47 @@ public:
 private:
   const Dynamics& d_;
   bool with_fcs_;
+  bool with_disk_;
   std::vector<std::string> names_;
   std::vector<std::vector<double>> rows_;
   Eigen::VectorXd xdot_;
 };
+
+// The elevator disk element about the nominal command: over tick k it holds e_k = u_k - ref_k and
+// the actuator receives ref_k + y(tau), tau into the sample.
+class DiskAboutNominal {
+public:
+  DiskAboutNominal(const ElevatorDisk& disk, std::shared_ptr<const std::vector<double>> reference)
+      : element_(disk), reference_rad_(std::move(reference)) {
+    HALE_DEMAND(reference_rad_ && !reference_rad_->empty(), "a nominal elevator command for the disk");
+  }
+
+  void begin_tick(long k, const ControlInputs& command) {
+    const auto& r = *reference_rad_;
+    ref_rad_ = r[std::min(static_cast<std::size_t>(k), r.size() - 1)];  // a short nominal: hold
+    element_.begin_sample(command.surface_commands_rad[kElevator] - ref_rad_);
+  }
+  [[nodiscard]] ControlInputs applied(ControlInputs command, double tau_s) const noexcept {
+    command.surface_commands_rad[kElevator] = ref_rad_ + element_.output(tau_s);
+    return command;
+  }
+  void end_tick(double dt_s) noexcept { element_.end_sample(dt_s); }
+
+private:
+  ElevatorDiskElement element_;
+  std::shared_ptr<const std::vector<double>> reference_rad_;
+  double ref_rad_ = 0.0;
+};
+
+std::optional<DiskAboutNominal> disk_of(const Scenario& sc) {
+  if (!sc.elevator_disk) return std::nullopt;
+  if (!sc.laws)
+    throw InputError(sc.file, "elevator_disk", describe(*sc.elevator_disk),
+                     "flight-control laws (with fcs: none there is no elevator command to perturb)");
+  auto reference = sc.elevator_disk->reference_command_rad;
+  if (!reference) reference = std::make_shared<const std::vector<double>>(nominal_elevator_commands(sc));
+  return DiskAboutNominal(*sc.elevator_disk, std::move(reference));
+}
 
 // Lowest height above ground of the airframe: the CG clearance and every strip (wing tips).
 double lowest_height(const Dynamics& d, const Eigen::VectorXd& x, const DynamicsContext& ctx) {
@@ -159,6 +206,8 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& options) 
     res.reason = "trim failed: " + res.trim.reason;
     return res;
   }
+  std::optional<DiskAboutNominal> disk = disk_of(sc);
+  if (disk) res.events.push_back({0.0, "elevator_disk", describe(*sc.elevator_disk)});
   DynamicsContext ctx = dyn.make_context();
   ctx.increments = res.trim.increments;
   ctx.on_trailer = sc.on_trailer;
@@ -231,13 +280,17 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& options) 
 
   IntegratorOptions solver = sc.solver;
   if (sc.scale_tolerances_by_state) solver.absolute_tolerance_scales = layout.tolerance_scales();
+  double tick_start_s = 0.0;  // the elevator disk's command varies inside the sample
   CvodeIntegrator integ(layout.size(),
                         [&](double t, const Eigen::Ref<const Eigen::VectorXd>& xs, Eigen::Ref<Eigen::VectorXd> xd) {
-                          dyn.derivative(t, xs, u, ctx, xd);
+                          if (disk)
+                            dyn.derivative(t, xs, disk->applied(u, t - tick_start_s), ctx, xd);
+                          else
+                            dyn.derivative(t, xs, u, ctx, xd);
                           return xd.allFinite() ? 0 : 1;
                         },
                         solver);
-  Recorder recorder(dyn, fcc.has_value());
+  Recorder recorder(dyn, fcc.has_value(), disk.has_value());
   res.channels = recorder.names();
   res.min_altitude_after_release_m = -x(StateLayout::kPosition + 2);
   bool restart = true;
@@ -263,12 +316,15 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& options) 
       u = trim_u;
       u.throttle = pilot_at(t, ctx.on_trailer).throttle;
     }
+    tick_start_s = t;
+    if (disk) disk->begin_tick(k, u);
+    const ControlInputs applied = disk ? disk->applied(u, 0.0) : u;
     if (options.record_history && (k % sc.output_decimation == 0 || k == end_tick))
-      recorder.record(t, x, u, ctx, measured, fcc ? &*fcc : nullptr);
+      recorder.record(t, x, u, applied, ctx, measured, fcc ? &*fcc : nullptr);
     if (options.record_states && (k % sc.output_decimation == 0 || k == end_tick)) {
       res.state_times_s.push_back(t);
       res.states.push_back(x);
-      res.inputs.push_back(u);
+      res.inputs.push_back(applied);
     }
     if (k == end_tick) break;
 
@@ -282,6 +338,7 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& options) 
       t = reached;
       break;
     }
+    if (disk) disk->end_tick(dt);
     const double t_next = static_cast<double>(k + 1) * dt;
     if (!x.allFinite()) {
       res.status = RunStatus::kDiverged;
@@ -319,6 +376,21 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& options) 
   res.solver = integ.stats();
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return res;
+}
+
+std::vector<double> nominal_elevator_commands(const Scenario& scenario) {
+  Scenario nominal = scenario;
+  nominal.wind.enabled = false;
+  nominal.elevator_disk.reset();
+  nominal.output_decimation = 1;  // every tick
+  SimulationOptions options;
+  options.record_history = false;
+  options.record_states = true;
+  const SimulationResult r = simulate(nominal, options);
+  std::vector<double> commands_rad;
+  commands_rad.reserve(r.inputs.size());
+  for (const auto& in : r.inputs) commands_rad.push_back(in.surface_commands_rad[kElevator]);
+  return commands_rad;
 }
 
 }  // namespace hale::sim
