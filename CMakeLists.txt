@@ -64,7 +64,7 @@ endif()
 
 # Modules in dependency order; each folder builds one library named after it.
 set(HALE_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
-foreach(module common models fcs sim iqc linearize montecarlo)
+foreach(module common models fcs sim iqc linearize montecarlo worstcase)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -1,10 +1,10 @@
 # Every cmd_<verb>.cpp registers its verb; the executable links the libraries that exist.
 file(GLOB HALE_VERB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 file(GLOB HALE_STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/study/*.cpp)
-add_executable(hale main.cpp options.cpp takeoff_binding.cpp ${HALE_VERB_SOURCES} ${HALE_STUDY_SOURCES})
+add_executable(hale main.cpp options.cpp takeoff_binding.cpp search_space.cpp ${HALE_VERB_SOURCES} ${HALE_STUDY_SOURCES})
 target_link_libraries(hale PRIVATE hale_options hale_common Boost::program_options nlohmann_json::nlohmann_json SUNDIALS::cvode_shared)
 target_compile_definitions(hale PRIVATE HALE_VERSION="${PROJECT_VERSION}")
-foreach(lib hale_models hale_fcs hale_sim hale_iqc hale_linearize hale_montecarlo)
+foreach(lib hale_models hale_fcs hale_sim hale_iqc hale_linearize hale_montecarlo hale_worstcase)
   if(TARGET ${lib})
     target_link_libraries(hale PRIVATE ${lib})
   endif()

@@ -10,6 +10,7 @@ declare -A allowed=(
   [iqc]="common iqc"
   [linearize]="common models fcs sim iqc linearize"
   [montecarlo]="common models fcs sim montecarlo"
+  [worstcase]="common models fcs sim iqc worstcase"
 )
 status=0
 for module in "${!allowed[@]}"; do

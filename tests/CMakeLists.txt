@@ -18,7 +18,7 @@ function(hale_add_test name)
                        PROPERTIES ENVIRONMENT "HALE_EXE=${CMAKE_BINARY_DIR}/bin/hale")
 endfunction()
 
-foreach(module common models fcs sim iqc linearize montecarlo cli study)
+foreach(module common models fcs sim iqc linearize montecarlo worstcase cli study)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -63,7 +63,9 @@ int run_study(const StudyConfig& c, const StudyOptions& o, std::ostream& log) {
       {"4-horizons", "IQC bounds over horizons (envelope)", step_horizons, nullptr},
       {"5-worst-case", "worst-case wind replayed in the nonlinear simulation", step_worst_case, nullptr},
       {"6-montecarlo", "Monte-Carlo campaign", step_montecarlo, nullptr},
+      {"7-lower-bounds", "lower bounds: the worst-case search beside the bounds", step_lower_bounds, nullptr},
   };
+  const std::string of = "/" + std::to_string(std::size(steps)) + "] ";
   json done = json::object();
   StepContext x;
   x.study_dir = o.out_dir;
@@ -83,16 +85,16 @@ int run_study(const StudyConfig& c, const StudyOptions& o, std::ostream& log) {
       json saved = json::parse(in);
       if (saved.value("fingerprint", "") == fp) {
         done[s.name] = saved["result"];
-        log << "[" << index << "/6] " << s.title << ": done before, kept\n";
+        log << "[" << index << of << s.title << ": done before, kept\n";
         continue;
       }
     }
-    log << "[" << index << "/6] " << s.title << " ...\n";
+    log << "[" << index << of << s.title << " ...\n";
     fs::create_directories(x.dir);
     const auto t0 = std::chrono::steady_clock::now();
     json result = s.run(c, x);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    log << "[" << index << "/6] " << s.title << ": " << secs << " s\n";
+    log << "[" << index << of << s.title << ": " << secs << " s\n";
     done[s.name] = result;
     write_text_file(record, json{{"fingerprint", fp}, {"result", result}}.dump(2) + "\n");
     if (s.required_ok != nullptr && !result.value(s.required_ok, false)) {

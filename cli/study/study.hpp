@@ -1,5 +1,5 @@
 #pragma once
-// hale study: the takeoff analysis of the reference paper (Sec. IV) end to end, in six steps that
+// hale study: the takeoff analysis of the reference paper (Sec. IV) end to end, in seven steps that
 // each keep their outputs in their own folder of the study directory and record themselves in
 // <step>/step.json when finished, so that --resume continues from the last finished step:
 //   1-nominal      the nominal takeoff (no wind, no uncertainty, no sensor noise)
@@ -8,6 +8,7 @@
 //   4-horizons     bounds over final times T after release: the envelope (Fig. 9b)
 //   5-worst-case   the worst-case wind at a small b replayed in the nonlinear simulation (Fig. 8)
 //   6-montecarlo   the campaign, its CDF against the bound (Fig. 9a) and dh(t) against the envelope
+//   7-lower-bounds the worst-case search in the nonlinear simulation beside the bounds (Fig. 7)
 // then the claims, the figures (scripts/plot-study.py) and report.md.
 #include <ostream>
 #include <string>

@@ -16,7 +16,7 @@ StudyConfig load_study_config(const std::string& path, const Overrides& all_over
   YAML::Node root = load_yaml_file(path);
   apply_overrides(root, overrides, path);
   const YamlMap top(root, path);
-  top.allow_only({"name", "scenario", "campaign", "linearize", "iqc", "monte_carlo", "claims", "paper"});
+  top.allow_only({"name", "scenario", "campaign", "linearize", "iqc", "lower_bounds", "monte_carlo", "claims", "paper"});
   StudyConfig c;
   c.file = path;
   std::ostringstream text;
@@ -62,6 +62,20 @@ StudyConfig load_study_config(const std::string& path, const Overrides& all_over
     if (c.trajectory_samples < 2) tc.fail("samples", std::to_string(c.trajectory_samples), "an integer >= 2");
   }
   c.replay_bound = q.number_in("replay_bound", 0.0, 0.999, 0.001);
+  if (top.has("lower_bounds")) {
+    const YamlMap lb = top.map("lower_bounds");
+    lb.allow_only({"enabled", "other_bounds", "nodes", "iterations"});
+    c.lower_bounds = lb.flag("enabled", true);
+    c.lower_other_bounds = lb.integer("other_bounds", c.lower_other_bounds);
+    if (c.lower_other_bounds < 0 || c.lower_other_bounds > 50)
+      lb.fail("other_bounds", std::to_string(c.lower_other_bounds), "0 to 50 further b of the sweep");
+    c.lower_nodes = lb.integer("nodes", c.lower_nodes);
+    if (c.lower_nodes < 2 || c.lower_nodes > 2001)
+      lb.fail("nodes", std::to_string(c.lower_nodes), "2 to 2001 nodes of the wind");
+    c.lower_iterations = lb.integer("iterations", c.lower_iterations);
+    if (c.lower_iterations < 0 || c.lower_iterations > 100)
+      lb.fail("iterations", std::to_string(c.lower_iterations), "0 to 100 ascent iterations");
+  }
   if (top.has("monte_carlo")) {
     const YamlMap m = top.map("monte_carlo");
     m.allow_only({"runs"});

@@ -39,6 +39,13 @@ struct StudyConfig {
   std::string trajectory_cover = "scenario.initial.veas_mps";
   int trajectory_samples = 21;  // nonlinear runs across the range for the trajectory term
   double replay_bound = 0.001;
+  // The lower bounds (docs/worstcase.md): the worst-case search at the design b (wind and Delta
+  // at the nominal trajectory; with the covered dispersion; with every campaign parameter) and at
+  // `lower_other_bounds` further feasible b of the sweep (wind and Delta).
+  bool lower_bounds = true;
+  int lower_other_bounds = 4;
+  int lower_nodes = 41;
+  int lower_iterations = 4;
   std::optional<long> runs;
   double replay_tolerance = 0.15;
   nlohmann::json paper;  // name -> number or text, for the report

@@ -73,6 +73,55 @@ double interpolate(const Eigen::VectorXd& x, const Eigen::VectorXd& y, double xi
   return y(x.size() - 1);
 }
 
+// Every lower bound against the upper bound that covers the same set: the search about the nominal
+// trajectory against the IQC bound at its b, the search that also varies the covered dispersion
+// against the covering envelope at T. Where a lower bound exceeds its upper bound, the detail says
+// whether the linear analysis model itself reaches it (its own worst case) or only the nonlinear
+// aircraft does.
+json lower_bounds_claim(const json& done) {
+  const std::string s = "every nonlinear lower bound (a trajectory found by the worst-case search) is at most the "
+                        "IQC bound that covers the same set";
+  if (!step_ok(done, "7-lower-bounds") || !done["7-lower-bounds"].contains("rows"))
+    return claim("lower_below_upper", s, false, "not checked: no worst-case search");
+  const json& lb = done["7-lower-bounds"];
+  bool holds = true;
+  std::string detail;
+  std::string beyond;
+  for (const json& r : lb["rows"]) {
+    const double b = r["b"];
+    if (r["upper_m"].is_null() || r["nonlinear_lower_m"].is_null()) continue;
+    const double up = r["upper_m"], nl = r["nonlinear_lower_m"], lin = r["linear_lower_m"];
+    detail += (detail.empty() ? "" : "; ") + std::string("b = ") + num(b) + ": " + num(nl, 5) + " <= " + num(up, 5) + " m";
+    if (nl > up || lin > up * (1.0 + 1e-6)) {
+      holds = false;
+      beyond += " At b = " + num(b) + " the search found |dh(T)| = " + num(nl, 5) + " m (" +
+                r["nonlinear_status"].get<std::string>() + ", " + r["nonlinear_kind"].get<std::string>() + ", " +
+                r["nonlinear_delta"].get<std::string>() + "), " + num(100.0 * (nl - up) / up, 3) +
+                " % beyond the IQC bound " + num(up, 5) + " m; the analysis model's own worst case over the Delta family is " +
+                num(lin, 5) + " m, so " +
+                (lin > up ? std::string("the IQC bound does not cover even its own linear model (an engine failure)")
+                          : "the nonlinear aircraft goes " + num(100.0 * (nl - lin) / lin, 3) +
+                                " % beyond what its linear analysis model reaches: the LTV model (reduced, about the nominal "
+                                "trajectory, with the continuous law) does not cover it there") +
+                ".";
+    }
+  }
+  if (lb.contains("varied") && lb["varied"].contains("covered_dispersion")) {
+    const json& v = lb["varied"]["covered_dispersion"];
+    if (!v["covered_envelope_at_end_m"].is_null()) {
+      const double up = v["covered_envelope_at_end_m"], nl = v["lower_m"];
+      detail += "; with " + v["parameters"][0]["key"].get<std::string>() + " varied: " + num(nl, 5) + " <= " +
+                num(up, 5) + " m (the covering envelope at T)";
+      if (nl > up) {
+        holds = false;
+        beyond += " With the covered dispersion varied the search found |dh(T)| = " + num(nl, 5) +
+                  " m beyond the covering envelope " + num(up, 5) + " m at T.";
+      }
+    }
+  }
+  return claim("lower_below_upper", s, holds, holds ? detail : "FINDING:" + beyond + " (" + detail + ")");
+}
+
 }  // namespace
 
 json check_claims(const StudyConfig& c, const json& done, const std::string& study_dir) {
@@ -200,6 +249,8 @@ json check_claims(const StudyConfig& c, const json& done, const std::string& stu
       claims.push_back(claim("bound_monotone_in_b", s, holds, detail));
     }
   }
+  // 5. No trajectory found beyond the bound that covers it (lower <= upper).
+  if (c.lower_bounds) claims.push_back(lower_bounds_claim(done));
   return claims;
 }
 
@@ -284,7 +335,8 @@ void write_report(const StudyConfig& c, const json& done, const json& claims, co
       {"3-bounds", "sweep.csv, step.json"},
       {"4-horizons", "horizons.csv, horizons_cover.csv, trajectory_term.csv, trajectory_low/, trajectory_high/, step.json"},
       {"5-worst-case", "wind_plus.csv, wind_minus.csv, replay_plus/, replay_minus/"},
-      {"6-montecarlo", "records.csv, records.jsonl, cdf.csv, envelope.csv, summary.json"}};
+      {"6-montecarlo", "records.csv, records.jsonl, cdf.csv, envelope.csv, summary.json"},
+      {"7-lower-bounds", "lower_bounds.csv, worst-design/, worst-covered_dispersion/, worst-all_parameters/"}};
   for (const auto& [name, outputs] : steps) {
     r << "| " << name << " | " << (done.contains(name) ? num(done[name].value("seconds", 0.0), 3) : "not run") << " | "
       << outputs << " |\n";
@@ -314,6 +366,36 @@ void write_report(const StudyConfig& c, const json& done, const json& claims, co
       r << "| " << num(s["b"]) << " | " << num(s["gain_margin_db"], 3) << " dB / " << num(s["phase_margin_deg"], 3) << " deg | "
         << (s["feasible"].get<bool>() ? "yes" : "no") << " | " << num(s["bound_m"]) << " | " << num(s["seconds"], 3) << " |\n";
     }
+  }
+  if (done.contains("7-lower-bounds") && done["7-lower-bounds"].contains("rows")) {
+    const json& lb = done["7-lower-bounds"];
+    r << "\n## Lower and upper bounds (the worst-case search)\n\n"
+         "|dh(T)| of a real trajectory (nonlinear lower bound), of the analysis model's worst case over the Delta "
+         "family (linear lower bound), the IQC upper bound and the Monte-Carlo worst, about the nominal trajectory; "
+         "gap = (upper - lower) / upper with the larger lower bound (docs/worstcase.md).\n\n"
+         "| b | IQC upper [m] | linear lower [m] | nonlinear lower [m] | Monte-Carlo worst [m] | gap | worst found |\n"
+         "|---|---|---|---|---|---|---|\n";
+    for (const json& row : lb["rows"]) {
+      r << "| " << num(row["b"]) << " | " << num(row["upper_m"], 5) << " | " << num(row["linear_lower_m"], 5) << " | "
+        << num(row["nonlinear_lower_m"], 5) << " | " << num(row["mc_worst_m"], 4) << " | "
+        << (row["gap"].is_null() ? std::string("-") : num(100.0 * row["gap"].get<double>(), 3) + " %") << " | "
+        << cell(row["nonlinear_kind"].get<std::string>() + ", " + row["nonlinear_delta"].get<std::string>()) << " |\n";
+    }
+    if (lb.contains("varied")) {
+      r << "\nAt the design b with the campaign's parameters varied as well (started from the worst above):\n\n"
+           "| search | parameters (worst) | nonlinear lower [m] | covered by |\n|---|---|---|---|\n";
+      for (const auto& [name, v] : lb["varied"].items()) {
+        std::string params;
+        for (const json& q : v["parameters"])
+          params += (params.empty() ? "" : ", ") + q["key"].get<std::string>() + " = " + num(q["worst"], 5) + " in [" +
+                    num(q["low"]) + ", " + num(q["high"]) + "]";
+        r << "| " << name << " | " << cell(params) << " | " << num(v["lower_m"], 5) << " | "
+          << (name == "covered_dispersion" ? "the covering envelope at T, " + num(v["covered_envelope_at_end_m"], 5) + " m"
+                                           : std::string("not yet covered by a bound (C_malpha and C_mq are not blocks of the analysis)"))
+          << " |\n";
+      }
+    }
+    r << "\nReplay the design b's worst: `" << lb["design_replay"].get<std::string>() << "`.\n";
   }
   r << "\n## Figures\n\n![Fig. 7](figures/fig7_bound_vs_b.png)\n![Fig. 8](figures/fig8_worst_case_replay.png)\n"
        "![Fig. 9a](figures/fig9a_cdf.png)\n![Fig. 9b](figures/fig9b_envelope.png)\n";

@@ -14,6 +14,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "cli/search_space.hpp"
 #include "cli/takeoff_binding.hpp"
 #include "common/csv.hpp"
 #include "common/error.hpp"
@@ -27,6 +28,7 @@
 #include "sim/result_io.hpp"
 #include "sim/scenario.hpp"
 #include "sim/simulation.hpp"
+#include "worstcase/sandwich.hpp"
 
 namespace hale::study {
 namespace {
@@ -553,6 +555,151 @@ json step_montecarlo(const StudyConfig& c, const StepContext& x) {
     std::ifstream in(x.dir + "/summary.json");
     j["summary"] = json::parse(in);
   }
+  j["seconds"] = seconds_since(t0);
+  return j;
+}
+
+namespace {
+// The b of the sweep for the further searches: `count` feasible ones other than the design b,
+// spread evenly over the feasible range (by index of the sorted records).
+std::vector<json> other_bound_records(const StudyConfig& c, const json& bounds) {
+  std::vector<json> feasible;
+  for (const json& r : bounds["sweep"])
+    if (r["feasible"].get<bool>() && std::abs(r["b"].get<double>() - c.design_bound) > 1e-9) feasible.push_back(r);
+  std::vector<json> out;
+  const auto n = static_cast<int>(feasible.size());
+  const int k = std::min(c.lower_other_bounds, n);
+  for (int i = 0; i < k; ++i) {
+    const int index = k == 1 ? n - 1 : static_cast<int>(std::lround(static_cast<double>(i) * (n - 1) / (k - 1)));
+    out.push_back(feasible[static_cast<std::size_t>(index)]);
+  }
+  return out;
+}
+
+json sandwich_row(const worstcase::Sandwich& s, const std::string& search, double mc_worst) {
+  json r = worstcase::to_json(s);
+  r["search"] = search;
+  r["mc_worst_m"] = mc_worst;
+  return r;
+}
+
+// The envelope that covers the campaign's dispersed trajectory value at T (the largest bound about
+// the trajectories at the ends of its range plus the trajectory term), or NaN.
+double covered_envelope_at_end(const StepContext& x) {
+  const json& hz = (*x.done)["4-horizons"];
+  if (!hz.contains("cover") || !hz["cover"].value("ok", false) || !hz["cover"].value("dispersed", false))
+    return std::nan("");
+  const json& last = hz["cover"]["records"].back();
+  if (!last["feasible"].get<bool>()) return std::nan("");
+  const CsvTable tt = read_csv(x.study_dir + "/4-horizons/trajectory_term.csv");
+  const Eigen::VectorXd term = tt.col("max_abs_dev_altitude_m", "trajectory_term.csv");
+  return last["bound_m"].get<double>() + term(term.size() - 1);
+}
+}  // namespace
+
+json step_lower_bounds(const StudyConfig& c, const StepContext& x) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::ostream& log = *x.log;
+  const iqc::AnalysisProblem p = load_analysis_problem(x);
+  json j;
+  j["enabled"] = c.lower_bounds;
+  if (!c.lower_bounds) return j;
+  worstcase::TakeoffSearchSettings base;
+  base.scenario_file = c.scenario_file;
+  base.model_overrides = c.model_overrides;
+  base.threads = x.threads;
+  base.nodes = c.lower_nodes;
+  base.ascent_iterations = c.lower_iterations;
+  cli::apply_campaign(c.campaign_file, c.scenario_file, false, base);
+  const json& mc = (*x.done)["6-montecarlo"];
+  double mc_worst = std::nan("");
+  if (mc.value("ok", false)) {
+    const json& end = mc["summary"]["deviation"]["end"];
+    mc_worst = std::max(std::abs(end["min"].get<double>()), std::abs(end["max"].get<double>()));
+  }
+  json rows = json::array();
+
+  // At the design b: wind and Delta about the nominal trajectory (against the bound).
+  log << "    design b = " << c.design_bound << ": wind and Delta\n";
+  const worstcase::Sandwich design = worstcase::sandwich_at(p, c.design_bound, base);
+  worstcase::TakeoffSearchSettings done_settings = base;
+  worstcase::complete_search_settings(p, c.design_bound, done_settings);
+  worstcase::write_realisation(done_settings, *design.nonlinear, design.nonlinear->best, x.dir + "/worst-design");
+  rows.push_back(sandwich_row(design, "nominal", mc_worst));
+  for (const auto& l : design.nonlinear->log) log << "      " << l << "\n";
+
+  // Searches that also vary the campaign's parameters, started from the design's worst: the
+  // covered dispersion (against the envelope that covers it, at T) and all of them (reported).
+  const auto varied = [&](bool all) {
+    worstcase::TakeoffSearchSettings s = done_settings;
+    s.parameters.clear();
+    cli::apply_campaign(c.campaign_file, c.scenario_file, true, s);
+    if (!all) {
+      std::vector<worstcase::ParameterRange> kept;
+      for (const auto& r : s.parameters)
+        if (r.key == c.trajectory_cover) kept.push_back(r);
+      s.parameters = kept;
+    }
+    s.warm_winds = {worstcase::wind_signal(design.nonlinear->best_series.realisation)};
+    s.warm_deltas = {design.nonlinear->best_series.realisation.delta};
+    s.rounds = 1;
+    return std::pair{s, worstcase::search_takeoff(s)};
+  };
+  const double covered = covered_envelope_at_end(x);
+  json searches = json::object();
+  for (const bool all : {false, true}) {
+    if (!all && c.trajectory_cover.empty()) continue;
+    const std::string name = all ? "all_parameters" : "covered_dispersion";
+    log << "    design b: wind, Delta and " << (all ? "every campaign parameter" : c.trajectory_cover) << "\n";
+    const auto [s, r] = varied(all);
+    worstcase::write_realisation(s, r, r.best, x.dir + "/worst-" + name);
+    json sj;
+    sj["parameters"] = json::array();
+    for (std::size_t i = 0; i < s.parameters.size(); ++i)
+      sj["parameters"].push_back({{"key", s.parameters[i].key}, {"low", s.parameters[i].lo}, {"high", s.parameters[i].hi},
+                                  {"worst", r.best.realisation.parameters[i]}});
+    sj["deviation_m"] = r.best.evaluation.deviation_m;
+    sj["lower_m"] = std::abs(r.best.evaluation.deviation_m);
+    sj["status"] = r.best.evaluation.status;
+    sj["delta"] = r.best.realisation.delta.describe();
+    sj["kind"] = r.best.realisation.gust ? "one_minus_cosine" : "wind_series";
+    sj["simulations"] = r.simulations;
+    sj["seconds"] = r.seconds;
+    if (!all) sj["covered_envelope_at_end_m"] = std::isfinite(covered) ? json(covered) : json(nullptr);
+    searches[name] = sj;
+    log << "      |dh(T)| = " << std::abs(r.best.evaluation.deviation_m) << " m (" << r.simulations << " runs, "
+        << r.seconds << " s)\n";
+  }
+  j["varied"] = searches;
+
+  // Further b of the sweep: wind and Delta, a shorter search, the sweep's bound.
+  worstcase::TakeoffSearchSettings quick = base;
+  quick.rounds = 1;
+  quick.ascent_iterations = std::min(2, c.lower_iterations);
+  quick.one_minus_cosine = false;
+  for (const json& rec : other_bound_records(c, (*x.done)["3-bounds"])) {
+    const double b = rec["b"];
+    log << "    b = " << b << ": wind and Delta\n";
+    const worstcase::Sandwich sw = worstcase::sandwich_at(p, b, quick, rec["bound_m"].get<double>());
+    rows.push_back(sandwich_row(sw, "nominal", mc_worst));
+  }
+  std::sort(rows.begin(), rows.end(), [](const json& a, const json& b) { return a["b"] < b["b"]; });
+  j["rows"] = rows;
+  Eigen::MatrixXd table(static_cast<Eigen::Index>(rows.size()), 6);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const json& r = rows[i];
+    const auto k = static_cast<Eigen::Index>(i);
+    table(k, 0) = r["b"];
+    table(k, 1) = r["upper_m"].is_null() ? std::nan("") : r["upper_m"].get<double>();
+    table(k, 2) = r["linear_lower_m"];
+    table(k, 3) = r["nonlinear_lower_m"].is_null() ? std::nan("") : r["nonlinear_lower_m"].get<double>();
+    table(k, 4) = mc_worst;
+    table(k, 5) = r["gap"].is_null() ? std::nan("") : r["gap"].get<double>();
+  }
+  write_csv_file(x.dir + "/lower_bounds.csv",
+                 {"b", "iqc_upper_m", "linear_lower_m", "nonlinear_lower_m", "mc_worst_m", "gap"}, table);
+  j["design_replay"] = worstcase::replay_command(done_settings, design.nonlinear->best.realisation,
+                                                 x.dir + "/worst-design");
   j["seconds"] = seconds_since(t0);
   return j;
 }

@@ -1,5 +1,5 @@
 #pragma once
-// The six steps of the study (study.hpp). Each writes its files into `dir` and returns its
+// The seven steps of the study (study.hpp). Each writes its files into `dir` and returns its
 // results as JSON (kept in dir/step.json for --resume); earlier steps' results come in `done`.
 #include <nlohmann/json.hpp>
 
@@ -30,6 +30,7 @@ nlohmann::json step_bounds(const StudyConfig& c, const StepContext& x);
 nlohmann::json step_horizons(const StudyConfig& c, const StepContext& x);
 nlohmann::json step_worst_case(const StudyConfig& c, const StepContext& x);
 nlohmann::json step_montecarlo(const StudyConfig& c, const StepContext& x);
+nlohmann::json step_lower_bounds(const StudyConfig& c, const StepContext& x);
 
 // Gain and phase margin equivalents of the disk bound b: +-20 log10((1 + b) / (1 - b)) dB and
 // +-2 atan(b) (docs/linearize.md, Loop margins).
