@@ -40,6 +40,13 @@ def main(study):
     ax.axvline(design["b"], color="red", label=f"design margin b = {design['b']:g}")
     if design["feasible"]:
         ax.plot([design["b"]], [design["bound_m"]], "s", color="red")
+    lower = steps.get("7-lower-bounds", {}).get("rows", [])
+    if lower:
+        ax.semilogy([r["b"] for r in lower], [r["linear_lower_m"] for r in lower], "v", color="C2",
+                    label="linear lower bound (analysis model)")
+        nl = [r for r in lower if r.get("nonlinear_lower_m") is not None]
+        ax.semilogy([r["b"] for r in nl], [r["nonlinear_lower_m"] for r in nl], "^", color="C1",
+                    label="nonlinear lower bound (trajectory found)")
     ax.axhline(bounds["clearance_m"], color="k", ls="--", label="clearance at the end")
     if bounds.get("first_infeasible_b") is not None:
         ax.axvline(bounds["first_infeasible_b"], color="gray", ls=":", label="first infeasible b")

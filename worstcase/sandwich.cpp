@@ -1,5 +1,6 @@
 #include "worstcase/sandwich.hpp"
 
+#include <chrono>
 #include <cmath>
 
 #include "common/error.hpp"
@@ -47,6 +48,9 @@ Sandwich sandwich_at(const iqc::AnalysisProblem& problem, double b, TakeoffSearc
   p.uncertainty.set_bound(b);
   constexpr int kSamples = 401;
   std::optional<iqc::Signal> iqc_wind;
+  using Clock = std::chrono::steady_clock;
+  const auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
+  auto t = Clock::now();
   if (known_upper) {
     out.iqc_feasible = std::isfinite(*known_upper);
     out.upper_m = out.iqc_feasible ? *known_upper : 0.0;
@@ -58,9 +62,12 @@ Sandwich sandwich_at(const iqc::AnalysisProblem& problem, double b, TakeoffSearc
     p.settings.worst_case_samples = kSamples;
     if (r.feasible) iqc_wind = iqc::worst_case_disturbance(p, r);
   }
+  out.iqc_seconds = since(t);
+  t = Clock::now();
   LinearSearchOptions lo;
   lo.threads = search.threads;
   out.linear = linear_lower_bound(problem, b, lo);
+  out.linear_seconds = since(t);
   if (search.scenario_file.empty()) return out;
 
   complete_search_settings(problem, b, search);
@@ -86,6 +93,8 @@ nlohmann::json to_json(const Sandwich& s) {
   j["linear_worst_delta"] = s.linear.best.delta.describe();
   j["linear_best_static_m"] = s.linear.best_static.gamma * s.disturbance_norm;
   j["linear_gramian_solves"] = s.linear.gramian_solves;
+  j["iqc_seconds"] = s.iqc_seconds;
+  j["linear_seconds"] = s.linear_seconds;
   if (s.nonlinear) {
     const auto& n = *s.nonlinear;
     j["nonlinear_lower_m"] = s.nonlinear_lower_m;

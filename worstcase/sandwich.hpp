@@ -23,6 +23,8 @@ struct Sandwich {
   LinearLowerBound linear;      // linear.bound: the linear lower bound [m]
   std::optional<TakeoffSearchResult> nonlinear;
   double nonlinear_lower_m = 0.0;  // |dh(T)| of the best trajectory found
+  double iqc_seconds = 0.0;
+  double linear_seconds = 0.0;
   // (upper - lower) / upper with the larger of the two lower bounds (NaN without an upper bound).
   [[nodiscard]] double gap() const;
   [[nodiscard]] double lower_m() const;

@@ -64,7 +64,7 @@ StudyConfig load_study_config(const std::string& path, const Overrides& all_over
   c.replay_bound = q.number_in("replay_bound", 0.0, 0.999, 0.001);
   if (top.has("lower_bounds")) {
     const YamlMap lb = top.map("lower_bounds");
-    lb.allow_only({"enabled", "other_bounds", "nodes", "iterations"});
+    lb.allow_only({"enabled", "other_bounds", "nodes", "iterations", "gust_grid"});
     c.lower_bounds = lb.flag("enabled", true);
     c.lower_other_bounds = lb.integer("other_bounds", c.lower_other_bounds);
     if (c.lower_other_bounds < 0 || c.lower_other_bounds > 50)
@@ -75,6 +75,9 @@ StudyConfig load_study_config(const std::string& path, const Overrides& all_over
     c.lower_iterations = lb.integer("iterations", c.lower_iterations);
     if (c.lower_iterations < 0 || c.lower_iterations > 100)
       lb.fail("iterations", std::to_string(c.lower_iterations), "0 to 100 ascent iterations");
+    c.lower_gust_grid = lb.integer("gust_grid", c.lower_gust_grid);
+    if (c.lower_gust_grid < 2 || c.lower_gust_grid > 100)
+      lb.fail("gust_grid", std::to_string(c.lower_gust_grid), "2 to 100 gradients and starts of the 1-cos grid");
   }
   if (top.has("monte_carlo")) {
     const YamlMap m = top.map("monte_carlo");

@@ -46,6 +46,7 @@ struct StudyConfig {
   int lower_other_bounds = 4;
   int lower_nodes = 41;
   int lower_iterations = 4;
+  int lower_gust_grid = 7;  // gradients and starts of the 1-cos grid, each
   std::optional<long> runs;
   double replay_tolerance = 0.15;
   nlohmann::json paper;  // name -> number or text, for the report

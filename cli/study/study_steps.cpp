@@ -610,6 +610,7 @@ json step_lower_bounds(const StudyConfig& c, const StepContext& x) {
   base.threads = x.threads;
   base.nodes = c.lower_nodes;
   base.ascent_iterations = c.lower_iterations;
+  base.gust_grid = c.lower_gust_grid;
   cli::apply_campaign(c.campaign_file, c.scenario_file, false, base);
   const json& mc = (*x.done)["6-montecarlo"];
   double mc_worst = std::nan("");

@@ -16,10 +16,11 @@
 namespace hale::testing {
 namespace {
 
-// A small study: 16 runs, a two-point sweep, two horizons.
+// A small study: 16 runs, a two-point sweep, two horizons, no lower bounds (their regression is
+// not compared; tests/cli/study_test.cpp runs them).
 const std::string kSmall =
     " --config data/studies/takeoff.yaml --set monte_carlo.runs=16 --set iqc.bound_sweep.step=0.5"
-    " --set iqc.bound_sweep.stop=0.51 --set 'iqc.horizons_s=[5, 10]' --quiet";
+    " --set iqc.bound_sweep.stop=0.51 --set 'iqc.horizons_s=[5, 10]' --set lower_bounds.enabled=false --quiet";
 
 // The study exits 1 if a claim fails; the comparison needs only a finished study.
 void run_study(const std::string& dir, const std::string& extra) {

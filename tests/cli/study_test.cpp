@@ -57,18 +57,42 @@ bool is_png(const std::string& path) {
 
 const std::string kReduced =
     " --set monte_carlo.runs=24 --set iqc.bound_sweep.start=0.001 --set iqc.bound_sweep.step=0.25"
-    " --set iqc.bound_sweep.stop=0.51 --set 'iqc.horizons_s=[2, 4, 6, 8, 10]' --quiet";
+    " --set iqc.bound_sweep.stop=0.51 --set 'iqc.horizons_s=[2, 4, 6, 8, 10]' --set lower_bounds.other_bounds=1"
+    " --set lower_bounds.nodes=11 --set lower_bounds.iterations=1 --set lower_bounds.gust_grid=2 --quiet";
 
 TEST(Study, ReducedStudyHoldsItsClaimsAndWritesConsistentFigureData) {
   const std::string dir = temp_dir("study");
   const std::string config = std::string(HALE_SOURCE_DIR) + "/data/studies/takeoff.yaml";
   const CliResult r = run_hale("study --config " + config + " --out " + dir + kReduced);
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.output;
 
-  // Every claim was checked and holds.
+  // Every claim was checked; those of the paper hold. The lower-bound claim's verdict is what its
+  // table says: every nonlinear lower bound at most the IQC bound at its b (a trajectory beyond it
+  // is a finding the claim reports, docs/worstcase.md); the exit code is 0 exactly when all hold.
   const json claims = read_json(dir + "/claims.json");
-  ASSERT_EQ(claims.size(), 4u);
-  for (const json& c : claims) EXPECT_TRUE(c["holds"].get<bool>()) << c.dump();
+  ASSERT_EQ(claims.size(), 5u);
+  bool all = true;
+  for (const json& c : claims) {
+    all = all && c["holds"].get<bool>();
+    if (c["name"] != "lower_below_upper") {
+      EXPECT_TRUE(c["holds"].get<bool>()) << c.dump();
+    }
+  }
+  EXPECT_EQ(r.exit_code, all ? 0 : 1) << r.output;
+  {
+    const auto rows = read_rows(dir + "/7-lower-bounds/lower_bounds.csv");  // b, upper, linear, nonlinear, mc, gap
+    ASSERT_EQ(rows.size(), 2u);  // the design b and one b of the sweep
+    bool below = true;
+    for (const auto& row : rows) {
+      EXPECT_LE(row[2], row[1] * (1.0 + 1e-6)) << "the IQC bound below the analysis model's own worst case, b = " << row[0];
+      EXPECT_GT(row[3], 0.5 * row[1]) << "a search far below its bound, b = " << row[0];
+      below = below && row[3] <= row[1];
+      EXPECT_NEAR(row[5], (row[1] - std::max(row[2], row[3])) / row[1], 1e-12);
+    }
+    const auto lb = std::find_if(claims.begin(), claims.end(), [](const json& c) { return c["name"] == "lower_below_upper"; });
+    ASSERT_NE(lb, claims.end());
+    EXPECT_TRUE(below || !(*lb)["holds"].get<bool>()) << lb->dump();
+  }
   // The envelope claim recomputed from the files it rests on: at every horizon time release + T,
   // every run's |dh| (envelope.csv, min and max over the runs) is at most the largest bound about
   // the three trajectories (horizons_cover.csv) plus the trajectory term at that time.
@@ -162,12 +186,13 @@ TEST(Study, ReducedStudyHoldsItsClaimsAndWritesConsistentFigureData) {
   }
   std::ifstream report(dir + "/report.md");
   const std::string text((std::istreambuf_iterator<char>(report)), std::istreambuf_iterator<char>());
-  EXPECT_NE(text.find("All claims hold"), std::string::npos);
+  EXPECT_NE(text.find(all ? "All claims hold" : "A CLAIM FAILS"), std::string::npos);
+  EXPECT_NE(text.find("## Lower and upper bounds"), std::string::npos);
 
   // --resume keeps every finished step and reproduces the claims.
   const CliResult again = run_hale("study --config " + config + " --out " + dir + " --resume" + kReduced);
-  ASSERT_EQ(again.exit_code, 0) << again.output;
-  EXPECT_NE(again.output.find("[6/6] Monte-Carlo campaign: done before, kept"), std::string::npos) << again.output;
+  ASSERT_EQ(again.exit_code, r.exit_code) << again.output;
+  EXPECT_NE(again.output.find("[6/7] Monte-Carlo campaign: done before, kept"), std::string::npos) << again.output;
   EXPECT_EQ(read_json(dir + "/claims.json"), claims);
   // Without --resume an existing study is not overwritten; with other settings it is not resumed.
   EXPECT_EQ(run_hale("study --config " + config + " --out " + dir + kReduced).exit_code, 2);
