@@ -53,13 +53,13 @@ BENCHMARK(BM_DesignBoundSandwich)->Iterations(1)->Unit(benchmark::kSecond);
 
 void BM_LinearLowerBound(benchmark::State& state) {
   const auto& p = problem();
-  hale::worstcase::LinearLowerBound lb;
+  // const: DoNotOptimize of a mutable double can clobber it under GCC (its "+r" constraint).
   for (auto _ : state) {
-    lb = hale::worstcase::linear_lower_bound(p, 0.51);
+    const hale::worstcase::LinearLowerBound lb = hale::worstcase::linear_lower_bound(p, 0.51);
     benchmark::DoNotOptimize(lb.bound);
+    state.counters["bound_m"] = lb.bound;
+    state.counters["gramian_solves"] = lb.gramian_solves;
   }
-  state.counters["bound_m"] = lb.bound;
-  state.counters["gramian_solves"] = lb.gramian_solves;
 }
 BENCHMARK(BM_LinearLowerBound)->Unit(benchmark::kMillisecond);
 }  // namespace

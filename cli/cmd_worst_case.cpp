@@ -100,6 +100,7 @@ int run_worst_case(const std::vector<std::string>& args) {
   s.ascent_iterations = iterations;
   if (!scenario_file.empty()) {
     s.scenario_file = scenario_file;
+    (void)wc::wind_direction_of(p);  // a problem whose disturbance is no wind: bad input, now
     s.model_overrides = hale::cli::collect_overrides(sets);
     hale::sim::check_override_documents(s.model_overrides);
     if (!campaign_file.empty())

@@ -7,6 +7,8 @@
 #include <filesystem>
 
 #include "common/csv.hpp"
+#include "sim/scenario.hpp"
+#include "sim/simulation.hpp"
 #include "tests/cli/cli_runner.hpp"
 #include "worstcase/takeoff_search.hpp"
 
@@ -58,6 +60,34 @@ TEST(TakeoffSearch, SameResultForAnyThreadCountAndReplaysBitForBit) {
     EXPECT_EQ(h(h.size() - 1), c->evaluation.final_altitude_m)
         << "replay of " << (c->realisation.gust ? "the gust" : "the series") << " differs";
   }
+}
+
+// The envelope objective: the largest |dh(t)| / envelope(t) after release, here against a
+// constant 0.5 m envelope, equals the same ratio recomputed from the replayed time history and
+// an independent nominal run.
+TEST(TakeoffSearch, EnvelopeObjectiveIsTheLargestRatioOfTheReplayedHistory) {
+  TakeoffSearchSettings s = reduced_search(2);
+  s.objective = SearchObjective::kEnvelopeRatio;
+  s.envelope_times_s = {5.0, 15.0};
+  s.envelope_m = {0.5, 0.5};
+  s.parameters.clear();
+  s.one_minus_cosine = false;
+  const TakeoffSearchResult r = search_takeoff(s);
+  const std::string dir = hale::testing::temp_dir("wc_envelope");
+  write_realisation(s, r, r.best, dir);
+  const hale::testing::CliResult run = hale::testing::run_hale(replay_command(s, r.best.realisation, dir).substr(5));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const CsvTable t = read_csv(dir + "/replay/timeseries.csv");
+  sim::Scenario nominal = sim::load_scenario(s.scenario_file, {{"scenario.sensors.noise", "false"}});
+  nominal.wind.enabled = false;
+  const sim::SimulationResult n = sim::simulate(nominal);
+  const Eigen::VectorXd time = t.col("time_s", dir), h = t.col("altitude_m", dir), hn = n.column("altitude_m");
+  ASSERT_EQ(h.size(), hn.size());
+  double peak = 0.0;
+  for (Eigen::Index i = 0; i < h.size(); ++i)
+    if (time(i) > s.t0_s) peak = std::max(peak, std::abs(h(i) - hn(i)) / 0.5);
+  EXPECT_DOUBLE_EQ(r.best.evaluation.peak_ratio, peak);
+  EXPECT_GE(peak, std::abs(r.best.evaluation.deviation_m) / 0.5);  // T is one of the times
 }
 
 }  // namespace
