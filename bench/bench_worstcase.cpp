@@ -2,7 +2,8 @@
 // 2 cores, and a value at least the worst of the 1000-run campaign), as `hale study` runs it:
 // the IQC bound and its worst-case wind, the linear lower bound over the Delta family, and the
 // nonlinear search (wind series, Delta, then the 1-cos family). Also the linear lower bound alone.
-// Run: build/bench/bench_worstcase --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+// Run: build/bench/bench_worstcase --benchmark_repetitions=3
+// --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -25,7 +26,8 @@ const hale::iqc::AnalysisProblem& problem() {
     s.bound = 0.51;
     s.wind.campaign_file = path("data/campaigns/takeoff.yaml");
     const auto a = hale::linearize::analyse_takeoff(scenario, s);
-    const std::string dir = (std::filesystem::temp_directory_path() / "hale_bench_worstcase").string();
+    const std::string dir =
+        (std::filesystem::temp_directory_path() / "hale_bench_worstcase").string();
     hale::linearize::write_takeoff_analysis(a, s, dir);
     return hale::iqc::load_problem(dir + "/problem.yaml").problem;
   }();
@@ -41,11 +43,11 @@ void BM_DesignBoundSandwich(benchmark::State& state) {
     const hale::worstcase::Sandwich sw = hale::worstcase::sandwich_at(p, 0.51, s);
     benchmark::DoNotOptimize(sw.nonlinear_lower_m);
     state.counters["upper_m"] = sw.upper_m;
-  state.counters["linear_lower_m"] = sw.linear.bound;
-  state.counters["nonlinear_lower_m"] = sw.nonlinear_lower_m;
-  state.counters["simulations"] = sw.nonlinear ? sw.nonlinear->simulations : 0;
-  state.counters["search_s"] = sw.nonlinear ? sw.nonlinear->seconds : 0.0;
-  state.counters["iqc_s"] = sw.iqc_seconds;
+    state.counters["linear_lower_m"] = sw.linear.bound;
+    state.counters["nonlinear_lower_m"] = sw.nonlinear_lower_m;
+    state.counters["simulations"] = sw.nonlinear ? sw.nonlinear->simulations : 0;
+    state.counters["search_s"] = sw.nonlinear ? sw.nonlinear->seconds : 0.0;
+    state.counters["iqc_s"] = sw.iqc_seconds;
     state.counters["linear_s"] = sw.linear_seconds;
   }
 }

@@ -4,9 +4,9 @@
 // written so that `hale sim` replays it bit for bit (docs/worstcase.md).
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <cmath>
 #include <iostream>
 
 #include "cli/command.hpp"
@@ -39,11 +39,13 @@ void read_envelope(const std::string& file, wc::TakeoffSearchSettings& s) {
 void print(const wc::Sandwich& s) {
   std::cout << "b = " << s.b << ":\n  IQC upper bound     "
             << (s.iqc_feasible ? std::to_string(s.upper_m) + " m" : "none (" + s.iqc_reason + ")")
-            << "\n  linear lower bound  " << s.linear.bound << " m (" << s.linear.best.delta.describe() << ")\n";
+            << "\n  linear lower bound  " << s.linear.bound << " m ("
+            << s.linear.best.delta.describe() << ")\n";
   if (s.nonlinear) {
     const auto& n = *s.nonlinear;
-    std::cout << "  nonlinear lower     " << s.nonlinear_lower_m << " m (dh(T) = " << n.best.evaluation.deviation_m
-              << " m, " << (n.best.realisation.gust ? "1-cos gust" : "wind series") << ", "
+    std::cout << "  nonlinear lower     " << s.nonlinear_lower_m
+              << " m (dh(T) = " << n.best.evaluation.deviation_m << " m, "
+              << (n.best.realisation.gust ? "1-cos gust" : "wind series") << ", "
               << n.best.realisation.delta.describe() << ", " << n.best.evaluation.status << ")\n";
     std::cout << "  " << n.simulations << " simulations, " << n.seconds << " s\n";
     for (const auto& l : n.log) std::cout << "    " << l << "\n";
@@ -60,39 +62,51 @@ int run_worst_case(const std::vector<std::string>& args) {
   int nodes = 41;
   int iterations = 4;
   std::vector<std::string> sets;
-  desc.add_options()("problem", po::value(&problem_file)->required(), "IQC analysis problem (hale linearize)")(
-      "scenario", po::value(&scenario_file), "scenario of the nonlinear search (none: the linear search only)")(
-      "campaign", po::value(&campaign_file), "campaign: the 1-cos family's energy and gradients, parameter ranges")(
-      "vary-parameters", "also search the campaign's other dispersions (airspeed, aerodynamic factors)")(
+  desc.add_options()("problem", po::value(&problem_file)->required(),
+                     "IQC analysis problem (hale linearize)")(
+      "scenario", po::value(&scenario_file),
+      "scenario of the nonlinear search (none: the linear search only)")(
+      "campaign", po::value(&campaign_file),
+      "campaign: the 1-cos family's energy and gradients, parameter ranges")(
+      "vary-parameters",
+      "also search the campaign's other dispersions (airspeed, aerodynamic factors)")(
       "bound", po::value(&bound), "disk bound b (default: the problem file's)")(
-      "objective", po::value(&objective), "final (|dh(T)|) or envelope (max |dh(t)| / envelope(t))")(
+      "objective", po::value(&objective),
+      "final (|dh(T)|) or envelope (max |dh(t)| / envelope(t))")(
       "envelope", po::value(&envelope_file), "CSV with time_s, bound_m (objective envelope)")(
       "nodes", po::value(&nodes), "nodes of the piecewise-linear wind (>= 2)")(
       "iterations", po::value(&iterations), "wind ascent iterations per round")(
       "threads", po::value(&threads), "threads (0: all cores)")(
-      "set", po::value(&sets)->composing(), "override a model value: scenario.|aircraft.|fcs.<path>=<value>")(
-      "out", po::value(&out)->required(), "output folder (summary.json, worst/ with the replayable realisation)")(
+      "set", po::value(&sets)->composing(),
+      "override a model value: scenario.|aircraft.|fcs.<path>=<value>")(
+      "out", po::value(&out)->required(),
+      "output folder (summary.json, worst/ with the replayable realisation)")(
       "json", "print the summary as JSON on stdout");
   po::variables_map vm;
-  if (!hale::cli::parse_options("worst-case", "--problem FILE --out DIR [--scenario FILE] [--campaign FILE] [--bound b]",
-                                desc, args, vm))
+  if (!hale::cli::parse_options(
+          "worst-case", "--problem FILE --out DIR [--scenario FILE] [--campaign FILE] [--bound b]",
+          desc, args, vm))
     return 0;
-  if (nodes < 2 || nodes > 2001) throw hale::InputError("--nodes", "", std::to_string(nodes), "2 to 2001 nodes");
+  if (nodes < 2 || nodes > 2001)
+    throw hale::InputError("--nodes", "", std::to_string(nodes), "2 to 2001 nodes");
   if (iterations < 0 || iterations > 100)
     throw hale::InputError("--iterations", "", std::to_string(iterations), "0 to 100");
   if (threads < 0) throw hale::InputError("--threads", "", std::to_string(threads), "a count >= 0");
   if (objective != "final" && objective != "envelope")
     throw hale::InputError("--objective", "", objective, "final or envelope");
   if (objective == "envelope" && envelope_file.empty())
-    throw hale::InputError("--envelope", "", "<missing>", "an envelope CSV for --objective envelope");
+    throw hale::InputError("--envelope", "", "<missing>",
+                           "an envelope CSV for --objective envelope");
   if (vm.count("vary-parameters") && campaign_file.empty())
-    throw hale::InputError("--vary-parameters", "", "", "a --campaign whose dispersions give the ranges");
+    throw hale::InputError("--vary-parameters", "", "",
+                           "a --campaign whose dispersions give the ranges");
   const hale::iqc::AnalysisProblem p = hale::iqc::load_problem(problem_file).problem;
   double b = bound;
   if (b < 0.0)
     for (const auto& blk : p.uncertainty.blocks())
       if (blk->has_bound()) b = blk->bound();
-  if (!(b >= 0.0 && b < 1.0)) throw hale::InputError("--bound", "", std::to_string(b), "a disk bound in [0, 1)");
+  if (!(b >= 0.0 && b < 1.0))
+    throw hale::InputError("--bound", "", std::to_string(b), "a disk bound in [0, 1)");
 
   wc::TakeoffSearchSettings s;
   s.threads = threads;
@@ -111,7 +125,8 @@ int run_worst_case(const std::vector<std::string>& args) {
     }
   }
   std::filesystem::create_directories(out);
-  std::cerr << "hale worst-case: b = " << b << (scenario_file.empty() ? " (linear model only)" : "") << "\n";
+  std::cerr << "hale worst-case: b = " << b << (scenario_file.empty() ? " (linear model only)" : "")
+            << "\n";
   const wc::Sandwich sw = wc::sandwich_at(p, b, s);
   nlohmann::json j = wc::to_json(sw);
   if (sw.nonlinear) {
@@ -124,10 +139,12 @@ int run_worst_case(const std::vector<std::string>& args) {
     std::cout << j.dump(2) << "\n";
   } else {
     print(sw);
-    std::cout << "wrote " << out << "/summary.json" << (sw.nonlinear ? " and " + out + "/worst/" : "") << "\n";
+    std::cout << "wrote " << out << "/summary.json"
+              << (sw.nonlinear ? " and " + out + "/worst/" : "") << "\n";
   }
   return 0;
 }
 }  // namespace
 
-HALE_REGISTER_VERB("worst-case", "search the worst trajectory: lower bounds beside the IQC bound", run_worst_case);
+HALE_REGISTER_VERB("worst-case", "search the worst trajectory: lower bounds beside the IQC bound",
+                   run_worst_case);

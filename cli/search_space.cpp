@@ -8,8 +8,8 @@
 
 namespace hale::cli {
 
-void apply_campaign(const std::string& campaign_file, const std::string& scenario_file, bool vary_parameters,
-                    worstcase::TakeoffSearchSettings& search) {
+void apply_campaign(const std::string& campaign_file, const std::string& scenario_file,
+                    bool vary_parameters, worstcase::TakeoffSearchSettings& search) {
   const auto nominal = bind_takeoff(scenario_file).nominal;
   const mc::Campaign campaign = mc::load_campaign(campaign_file, nominal);
   for (const auto& o : campaign.common)
@@ -26,7 +26,9 @@ void apply_campaign(const std::string& campaign_file, const std::string& scenari
       search.gust_energy_m3ps2 = hi;
     } else if (!wind && vary_parameters) {
       if (!std::isfinite(lo) || !std::isfinite(hi))
-        throw InputError(campaign_file, d.key, "normal", "a bounded dispersion to search over (uniform, truncated_normal, discrete)");
+        throw InputError(
+            campaign_file, d.key, "normal",
+            "a bounded dispersion to search over (uniform, truncated_normal, discrete)");
       if (hi > lo) search.parameters.push_back({d.key, d.nominal, lo, hi});
     }
   }

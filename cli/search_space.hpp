@@ -9,7 +9,7 @@
 
 namespace hale::cli {
 
-void apply_campaign(const std::string& campaign_file, const std::string& scenario_file, bool vary_parameters,
-                    worstcase::TakeoffSearchSettings& search);
+void apply_campaign(const std::string& campaign_file, const std::string& scenario_file,
+                    bool vary_parameters, worstcase::TakeoffSearchSettings& search);
 
 }  // namespace hale::cli

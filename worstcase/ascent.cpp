@@ -15,7 +15,8 @@ std::vector<double> evaluate_batch(const std::function<double(const Eigen::Vecto
   const int n = static_cast<int>(points.size());
   const int workers = bounded_threads(threads, omp_get_max_threads(), n);
 #pragma omp parallel for schedule(dynamic) num_threads(workers)
-  for (int i = 0; i < n; ++i) values[static_cast<std::size_t>(i)] = f(points[static_cast<std::size_t>(i)]);
+  for (int i = 0; i < n; ++i)
+    values[static_cast<std::size_t>(i)] = f(points[static_cast<std::size_t>(i)]);
   return values;
 }
 
@@ -29,11 +30,12 @@ Eigen::VectorXd along_circle(const WindBasis& basis, double r, const Eigen::Vect
 }  // namespace
 
 AscentResult sphere_ascent(const BatchObjective& objective, const WindBasis& basis, double radius,
-                           const Eigen::VectorXd& start, double start_value, const AscentOptions& options) {
+                           const Eigen::VectorXd& start, double start_value,
+                           const AscentOptions& options) {
   AscentResult r{basis.to_sphere(start, radius), start_value, 0, 0};
   const int n = basis.size();
-  const double step = options.fd_step_ratio * radius /
-                      std::sqrt(basis.times_s().back() - basis.times_s().front());
+  const double step =
+      options.fd_step_ratio * radius / std::sqrt(basis.times_s().back() - basis.times_s().front());
   for (int it = 0; it < options.max_iterations; ++it) {
     std::vector<Eigen::VectorXd> probes(static_cast<std::size_t>(n), r.point);
     for (int i = 0; i < n; ++i) probes[static_cast<std::size_t>(i)](i) += step;
@@ -62,8 +64,8 @@ AscentResult sphere_ascent(const BatchObjective& objective, const WindBasis& bas
 }
 
 AscentResult compass_ascent(const BatchObjective& objective, const Eigen::VectorXd& lower,
-                            const Eigen::VectorXd& upper, const Eigen::VectorXd& start, double start_value,
-                            const CompassOptions& options) {
+                            const Eigen::VectorXd& upper, const Eigen::VectorXd& start,
+                            double start_value, const CompassOptions& options) {
   AscentResult r{start, start_value, 0, 0};
   const Eigen::Index k = start.size();
   double h = options.initial_step;

@@ -23,7 +23,8 @@
 namespace hale::worstcase {
 
 // A batch of evaluations: values[i] = J(points[i]), in parallel, bit-identical for any threads.
-using BatchObjective = std::function<std::vector<double>(const std::vector<Eigen::VectorXd>& points)>;
+using BatchObjective =
+    std::function<std::vector<double>(const std::vector<Eigen::VectorXd>& points)>;
 
 // Evaluates `f` on every point with `threads` OpenMP threads (0: all cores, bounded by the batch).
 std::vector<double> evaluate_batch(const std::function<double(const Eigen::VectorXd&)>& f,
@@ -44,7 +45,8 @@ struct AscentResult {
 };
 
 AscentResult sphere_ascent(const BatchObjective& objective, const WindBasis& basis, double radius,
-                           const Eigen::VectorXd& start, double start_value, const AscentOptions& options);
+                           const Eigen::VectorXd& start, double start_value,
+                           const AscentOptions& options);
 
 struct CompassOptions {
   double initial_step = 0.25;  // fraction of each box width
@@ -53,7 +55,7 @@ struct CompassOptions {
 };
 
 AscentResult compass_ascent(const BatchObjective& objective, const Eigen::VectorXd& lower,
-                            const Eigen::VectorXd& upper, const Eigen::VectorXd& start, double start_value,
-                            const CompassOptions& options);
+                            const Eigen::VectorXd& upper, const Eigen::VectorXd& start,
+                            double start_value, const CompassOptions& options);
 
 }  // namespace hale::worstcase

@@ -30,9 +30,11 @@ iqc::StateSpaceSample delta_state_space(const DiskDelta& delta) {
   return d;
 }
 
-bool close_with_delta(const iqc::AnalysisProblem& problem, const DiskDelta& delta, iqc::LtvSystem& closed) {
+bool close_with_delta(const iqc::AnalysisProblem& problem, const DiskDelta& delta,
+                      iqc::LtvSystem& closed) {
   if (problem.nw != 1 || problem.nv != 1)
-    throw InputError("worst-case search", "nw/nv", std::to_string(problem.nw) + "/" + std::to_string(problem.nv),
+    throw InputError("worst-case search", "nw/nv",
+                     std::to_string(problem.nw) + "/" + std::to_string(problem.nv),
                      "one disk channel (nw = nv = 1)");
   const iqc::StateSpaceSample dl = delta_state_space(delta);
   const int nx = problem.plant.nx();

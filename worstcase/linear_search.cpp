@@ -9,7 +9,9 @@
 
 namespace hale::worstcase {
 namespace {
-iqc::ChannelSelection disturbance_to_error(const iqc::AnalysisProblem& p) { return {0, p.nd(), 0, p.ne()}; }
+iqc::ChannelSelection disturbance_to_error(const iqc::AnalysisProblem& p) {
+  return {0, p.nd(), 0, p.ne()};
+}
 
 DiskDelta all_pass_of(const Eigen::VectorXd& p) { return {true, p(0), std::pow(10.0, p(1))}; }
 }  // namespace
@@ -17,8 +19,8 @@ DiskDelta all_pass_of(const Eigen::VectorXd& p) { return {true, p(0), std::pow(1
 double closed_loop_gain(const iqc::AnalysisProblem& problem, const DiskDelta& delta) {
   iqc::LtvSystem closed;
   if (!close_with_delta(problem, delta, closed)) return 0.0;
-  const iqc::NominalGain g = iqc::nominal_gain_euclidean(closed, disturbance_to_error(problem), problem.horizon,
-                                                         problem.settings.gramian);
+  const iqc::NominalGain g = iqc::nominal_gain_euclidean(closed, disturbance_to_error(problem),
+                                                         problem.horizon, problem.settings.gramian);
   return g.gramian.ok && std::isfinite(g.gamma) ? g.gamma : 0.0;
 }
 
@@ -34,13 +36,16 @@ LinearLowerBound linear_lower_bound(const iqc::AnalysisProblem& problem, double 
   std::vector<Eigen::VectorXd> index(grid.size(), Eigen::VectorXd::Zero(1));
   for (std::size_t i = 0; i < grid.size(); ++i) index[i](0) = static_cast<double>(i);
   const std::vector<double> gains = evaluate_batch(
-      [&](const Eigen::VectorXd& i) { return closed_loop_gain(problem, grid[static_cast<std::size_t>(i(0))]); },
+      [&](const Eigen::VectorXd& i) {
+        return closed_loop_gain(problem, grid[static_cast<std::size_t>(i(0))]);
+      },
       index, options.threads);
   out.gramian_solves = static_cast<int>(grid.size());
   for (std::size_t i = 0; i < grid.size(); ++i) {
     out.evaluated.push_back({grid[i], gains[i]});
     if (gains[i] > out.best.gamma) out.best = out.evaluated.back();
-    if (!grid[i].all_pass && gains[i] > out.best_static.gamma) out.best_static = out.evaluated.back();
+    if (!grid[i].all_pass && gains[i] > out.best_static.gamma)
+      out.best_static = out.evaluated.back();
   }
   // Refine the best all-pass in (g, log10 a).
   DeltaGain best_ap;
@@ -52,8 +57,9 @@ LinearLowerBound linear_lower_bound(const iqc::AnalysisProblem& problem, double 
     const Eigen::Vector2d lower(-b, lo_a), upper(b, hi_a);
     const Eigen::Vector2d start(best_ap.delta.value, std::log10(best_ap.delta.pole_radps));
     const BatchObjective f = [&](const std::vector<Eigen::VectorXd>& pts) {
-      return evaluate_batch([&](const Eigen::VectorXd& p) { return closed_loop_gain(problem, all_pass_of(p)); }, pts,
-                            options.threads);
+      return evaluate_batch(
+          [&](const Eigen::VectorXd& p) { return closed_loop_gain(problem, all_pass_of(p)); }, pts,
+          options.threads);
     };
     CompassOptions co;
     co.initial_step = 0.125;
@@ -70,7 +76,8 @@ iqc::Signal worst_wind(const iqc::AnalysisProblem& problem, const DiskDelta& del
   iqc::LtvSystem closed;
   if (!close_with_delta(problem, delta, closed)) return {};
   const auto ch = disturbance_to_error(problem);
-  const iqc::NominalGain g = iqc::nominal_gain_euclidean(closed, ch, problem.horizon, problem.settings.gramian);
+  const iqc::NominalGain g =
+      iqc::nominal_gain_euclidean(closed, ch, problem.horizon, problem.settings.gramian);
   Eigen::VectorXd direction = g.direction;
   if (direction.size() > 0 && direction(0) < 0.0) direction = -direction;  // e(T) > 0
   iqc::Signal s = iqc::nominal_worst_case(closed, ch, problem.horizon, direction, samples,
@@ -99,7 +106,8 @@ double simulate_final_output(const iqc::LtvSystem& closed, const iqc::Horizon& h
     if (t > horizon.t0_s && t < horizon.tf_s) times.push_back(t);
   times.push_back(horizon.tf_s);
   const double scale = std::max(c.cwiseAbs().maxCoeff(), 1e-300);
-  const auto r = iqc::integrate_vector_ode(f, Eigen::VectorXd::Zero(n), times, rel_tol, rel_tol * 1e-3 * scale);
+  const auto r = iqc::integrate_vector_ode(f, Eigen::VectorXd::Zero(n), times, rel_tol,
+                                           rel_tol * 1e-3 * scale);
   if (!r.ok) return std::nan("");
   const iqc::StateSpaceSample sT = closed.at(horizon.tf_s);
   return (sT.C.row(0) * r.states.back())(0) + sT.D(0, 0) * basis.value(c, horizon.tf_s);

@@ -15,7 +15,7 @@
 namespace hale::worstcase {
 
 struct LinearSearchOptions {
-  int static_samples = 9;    // delta = -b + 2 b k / (samples - 1), as iqc::sampled_lower_bound
+  int static_samples = 9;  // delta = -b + 2 b k / (samples - 1), as iqc::sampled_lower_bound
   std::vector<double> poles_radps = {0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0};  // all-pass a
   int refine_iterations = 8;  // compass on (g, log10 a) from the best all-pass
   int threads = 0;
@@ -30,7 +30,7 @@ struct LinearLowerBound {
   DeltaGain best;         // largest gain found
   DeltaGain best_static;  // largest over the static samples
   std::vector<DeltaGain> evaluated;
-  double bound = 0.0;     // best.gamma * disturbance_norm
+  double bound = 0.0;  // best.gamma * disturbance_norm
   int gramian_solves = 0;
 };
 
@@ -47,6 +47,7 @@ iqc::Signal worst_wind(const iqc::AnalysisProblem& problem, const DiskDelta& del
 // e(T) (first output) of a closed LTV system driven by the piecewise-linear wind c of `basis`
 // (first disturbance input) from x(t0) = 0: the linear simulation the search is checked on.
 double simulate_final_output(const iqc::LtvSystem& closed, const iqc::Horizon& horizon,
-                             const WindBasis& basis, const Eigen::VectorXd& c, double rel_tol = 1e-9);
+                             const WindBasis& basis, const Eigen::VectorXd& c,
+                             double rel_tol = 1e-9);
 
 }  // namespace hale::worstcase

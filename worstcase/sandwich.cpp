@@ -16,15 +16,18 @@ double Sandwich::gap() const {
 
 Eigen::Vector3d wind_direction_of(const iqc::AnalysisProblem& p) {
   const auto& names = p.plant.input_names;
-  const std::string name = names.size() > static_cast<std::size_t>(p.nw) ? names[static_cast<std::size_t>(p.nw)] : "";
+  const std::string name =
+      names.size() > static_cast<std::size_t>(p.nw) ? names[static_cast<std::size_t>(p.nw)] : "";
   if (name == "wind_north_mps") return Eigen::Vector3d::UnitX();
   if (name == "wind_east_mps") return Eigen::Vector3d::UnitY();
   if (name == "wind_down_mps") return Eigen::Vector3d::UnitZ();
-  throw InputError("analysis problem", "disturbance input", name.empty() ? "<unnamed>" : name,
-                   "a wind input named wind_north_mps, wind_east_mps or wind_down_mps (hale linearize)");
+  throw InputError(
+      "analysis problem", "disturbance input", name.empty() ? "<unnamed>" : name,
+      "a wind input named wind_north_mps, wind_east_mps or wind_down_mps (hale linearize)");
 }
 
-void complete_search_settings(const iqc::AnalysisProblem& problem, double b, TakeoffSearchSettings& search) {
+void complete_search_settings(const iqc::AnalysisProblem& problem, double b,
+                              TakeoffSearchSettings& search) {
   search.b = b;
   search.disturbance_norm = problem.disturbance_norm;
   search.t0_s = problem.horizon.t0_s;
@@ -49,7 +52,9 @@ Sandwich sandwich_at(const iqc::AnalysisProblem& problem, double b, TakeoffSearc
   constexpr int kSamples = 401;
   std::optional<iqc::Signal> iqc_wind;
   using Clock = std::chrono::steady_clock;
-  const auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
+  const auto since = [](Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+  };
   auto t = Clock::now();
   if (known_upper) {
     out.iqc_feasible = std::isfinite(*known_upper);

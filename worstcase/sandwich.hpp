@@ -18,9 +18,9 @@ struct Sandwich {
   double b = 0.0;
   double disturbance_norm = 0.0;
   bool iqc_feasible = false;
-  double upper_m = 0.0;         // IQC bound on |e(T)| (gamma * disturbance norm)
+  double upper_m = 0.0;  // IQC bound on |e(T)| (gamma * disturbance norm)
   std::string iqc_reason;
-  LinearLowerBound linear;      // linear.bound: the linear lower bound [m]
+  LinearLowerBound linear;  // linear.bound: the linear lower bound [m]
   std::optional<TakeoffSearchResult> nonlinear;
   double nonlinear_lower_m = 0.0;  // |dh(T)| of the best trajectory found
   double iqc_seconds = 0.0;
@@ -43,7 +43,8 @@ Sandwich sandwich_at(const iqc::AnalysisProblem& problem, double b, TakeoffSearc
                      std::optional<double> known_upper = std::nullopt);
 
 // The settings of a search as sandwich_at completes them (norm, horizon, direction, b).
-void complete_search_settings(const iqc::AnalysisProblem& problem, double b, TakeoffSearchSettings& search);
+void complete_search_settings(const iqc::AnalysisProblem& problem, double b,
+                              TakeoffSearchSettings& search);
 
 // A realisation's wind as a signal (its node values), to start another search from it.
 iqc::Signal wind_signal(const Realisation& r);

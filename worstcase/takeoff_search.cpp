@@ -1,5 +1,8 @@
 #include "worstcase/takeoff_search.hpp"
 
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <charconv>
 #include <chrono>
@@ -10,9 +13,6 @@
 #include <memory>
 #include <mutex>
 #include <sstream>
-
-#include <nlohmann/json.hpp>
-#include <yaml-cpp/yaml.h>
 
 #include "common/error.hpp"
 #include "models/gust.hpp"
@@ -29,7 +29,8 @@ Overrides run_overrides(const TakeoffSearchSettings& s, const Realisation& r) {
   Overrides o = s.model_overrides;
   o.push_back({"scenario.wind.enabled", "true"});
   o.push_back({"scenario.sensors.noise", "false"});
-  for (std::size_t i = 0; i < s.parameters.size(); ++i) o.push_back({s.parameters[i].key, exact_text(r.parameters[i])});
+  for (std::size_t i = 0; i < s.parameters.size(); ++i)
+    o.push_back({s.parameters[i].key, exact_text(r.parameters[i])});
   return o;
 }
 
@@ -58,7 +59,8 @@ class Search {
     const sim::SimulationResult r = sim::simulate(sc);
     ++simulations_;
     if (r.status != sim::RunStatus::kOk)
-      throw InputError(s.scenario_file, "nominal run", sim::to_string(r.status), "a nominal takeoff that ends ok: " + r.reason);
+      throw InputError(s.scenario_file, "nominal run", sim::to_string(r.status),
+                       "a nominal takeoff that ends ok: " + r.reason);
     nominal_veas_mps_ = sc.veas_mps;
     const Eigen::VectorXd h = r.column("altitude_m");
     nominal_h_ = std::vector<double>(h.data(), h.data() + h.size());
@@ -115,7 +117,8 @@ class Search {
     e.objective = push * e.deviation_m;
     if (s_.objective == SearchObjective::kEnvelopeRatio) {
       e.objective = -1e300;
-      for (Eigen::Index i = 0; i < h.size() && static_cast<std::size_t>(i) < nominal_h_.size(); ++i) {
+      for (Eigen::Index i = 0; i < h.size() && static_cast<std::size_t>(i) < nominal_h_.size();
+           ++i) {
         if (t(i) <= s_.t0_s) continue;
         const double env = envelope_at(t(i));
         if (!(env > 0.0)) continue;
@@ -158,7 +161,8 @@ class Search {
     return (1.0 - w) * s_.envelope_m[k - 1] + w * s_.envelope_m[k];
   }
 
-  std::shared_ptr<const std::vector<double>> reference(const std::vector<double>& params, const sim::Scenario& sc) {
+  std::shared_ptr<const std::vector<double>> reference(const std::vector<double>& params,
+                                                       const sim::Scenario& sc) {
     {
       const std::lock_guard<std::mutex> lock(mutex_);
       const auto it = references_.find(params);
@@ -211,23 +215,28 @@ Eigen::VectorXd to_coordinates(const Coordinates& c, const Realisation& r) {
   Eigen::VectorXd p(c.lower.size());
   p(0) = r.delta.value;
   if (c.all_pass) p(1) = std::log10(r.delta.pole_radps);
-  for (std::size_t i = 0; i < c.n_params; ++i) p(static_cast<Eigen::Index>(i) + (c.all_pass ? 2 : 1)) = r.parameters[i];
+  for (std::size_t i = 0; i < c.n_params; ++i)
+    p(static_cast<Eigen::Index>(i) + (c.all_pass ? 2 : 1)) = r.parameters[i];
   return p;
 }
 
-Realisation from_coordinates(const Coordinates& c, const Realisation& base, const Eigen::VectorXd& p) {
+Realisation from_coordinates(const Coordinates& c, const Realisation& base,
+                             const Eigen::VectorXd& p) {
   Realisation r = base;
   r.delta.all_pass = c.all_pass;
   r.delta.value = p(0);
   if (c.all_pass) r.delta.pole_radps = std::pow(10.0, p(1));
-  for (std::size_t i = 0; i < c.n_params; ++i) r.parameters[i] = p(static_cast<Eigen::Index>(i) + (c.all_pass ? 2 : 1));
+  for (std::size_t i = 0; i < c.n_params; ++i)
+    r.parameters[i] = p(static_cast<Eigen::Index>(i) + (c.all_pass ? 2 : 1));
   return r;
 }
 
-std::string line_of(const std::string& step, const SearchCandidate& c, int sims, Clock::time_point t0) {
+std::string line_of(const std::string& step, const SearchCandidate& c, int sims,
+                    Clock::time_point t0) {
   std::ostringstream l;
-  l << step << ": dh(T) = " << c.evaluation.deviation_m << " m (" << c.realisation.delta.describe() << "; "
-    << sims << " runs, " << std::chrono::duration<double>(Clock::now() - t0).count() << " s)";
+  l << step << ": dh(T) = " << c.evaluation.deviation_m << " m (" << c.realisation.delta.describe()
+    << "; " << sims << " runs, " << std::chrono::duration<double>(Clock::now() - t0).count()
+    << " s)";
   return l.str();
 }
 
@@ -241,9 +250,11 @@ std::string exact_text(double v) {
 
 TakeoffSearchResult search_takeoff(const TakeoffSearchSettings& s) {
   const auto t_start = Clock::now();
-  if (!(s.b >= 0.0 && s.b < 1.0)) throw InputError("worst-case search", "b", exact_text(s.b), "a disk bound in [0, 1)");
+  if (!(s.b >= 0.0 && s.b < 1.0))
+    throw InputError("worst-case search", "b", exact_text(s.b), "a disk bound in [0, 1)");
   if (!(s.disturbance_norm > 0.0))
-    throw InputError("worst-case search", "disturbance_norm", exact_text(s.disturbance_norm), "a norm > 0");
+    throw InputError("worst-case search", "disturbance_norm", exact_text(s.disturbance_norm),
+                     "a norm > 0");
   Search search(s);
   TakeoffSearchResult out;
   out.nominal_final_altitude_m = search.nominal_final();
@@ -282,7 +293,9 @@ TakeoffSearchResult search_takeoff(const TakeoffSearchSettings& s) {
   std::size_t k_best = 0;
   double best_abs = -1.0;
   for (std::size_t i = 0; i < first.size(); ++i) {
-    const double v = s.objective == SearchObjective::kEnvelopeRatio ? first[i].peak_ratio : std::abs(first[i].deviation_m);
+    const double v = s.objective == SearchObjective::kEnvelopeRatio
+                         ? first[i].peak_ratio
+                         : std::abs(first[i].deviation_m);
     if (v > best_abs) {
       best_abs = v;
       k_best = i;
@@ -291,7 +304,8 @@ TakeoffSearchResult search_takeoff(const TakeoffSearchSettings& s) {
   // Push towards the sign of its deviation (for the envelope: re-evaluated with that push).
   const double push = first[k_best].deviation_m < 0.0 ? -1.0 : 1.0;
   SearchCandidate cur{starts[k_best], search.evaluate_all({starts[k_best]}, push)[0]};
-  out.log.push_back(line_of("warm start (" + std::to_string(starts.size()) + " candidates)", cur, search.simulations(), t_start));
+  out.log.push_back(line_of("warm start (" + std::to_string(starts.size()) + " candidates)", cur,
+                            search.simulations(), t_start));
 
   const BatchObjective wind_objective = [&](const std::vector<Eigen::VectorXd>& winds) {
     std::vector<Realisation> batch(winds.size(), cur.realisation);
@@ -305,10 +319,13 @@ TakeoffSearchResult search_takeoff(const TakeoffSearchSettings& s) {
   ao.max_iterations = s.ascent_iterations;
   for (int round = 0; round < s.rounds; ++round) {
     // 2. The wind, on the sphere.
-    const AscentResult a = sphere_ascent(wind_objective, basis, radius, cur.realisation.wind, cur.evaluation.objective, ao);
+    const AscentResult a = sphere_ascent(wind_objective, basis, radius, cur.realisation.wind,
+                                         cur.evaluation.objective, ao);
     cur.realisation.wind = a.point;
     cur.evaluation = search.evaluate_all({cur.realisation}, push)[0];
-    out.log.push_back(line_of("wind ascent " + std::to_string(round + 1) + " (" + std::to_string(a.iterations) + " iterations)", cur, search.simulations(), t_start));
+    out.log.push_back(line_of("wind ascent " + std::to_string(round + 1) + " (" +
+                                  std::to_string(a.iterations) + " iterations)",
+                              cur, search.simulations(), t_start));
     // 3. Delta and the parameters, the wind held.
     if (s.b == 0.0 && s.parameters.empty()) break;
     const Coordinates co = coordinates_for(s, cur.realisation.delta.all_pass);
@@ -320,11 +337,13 @@ TakeoffSearchResult search_takeoff(const TakeoffSearchSettings& s) {
       for (const auto& e : ev) v.push_back(e.objective);
       return v;
     };
-    const AscentResult c = compass_ascent(p_objective, co.lower, co.upper, to_coordinates(co, cur.realisation),
-                                          cur.evaluation.objective, {});
+    const AscentResult c =
+        compass_ascent(p_objective, co.lower, co.upper, to_coordinates(co, cur.realisation),
+                       cur.evaluation.objective, {});
     cur.realisation = from_coordinates(co, cur.realisation, c.point);
     cur.evaluation = search.evaluate_all({cur.realisation}, push)[0];
-    out.log.push_back(line_of("Delta and parameters " + std::to_string(round + 1), cur, search.simulations(), t_start));
+    out.log.push_back(line_of("Delta and parameters " + std::to_string(round + 1), cur,
+                              search.simulations(), t_start));
   }
   out.best_series = cur;
   out.wind_l2_norm = basis.l2_norm(cur.realisation.wind);
@@ -333,7 +352,8 @@ TakeoffSearchResult search_takeoff(const TakeoffSearchSettings& s) {
   double v_low = search.nominal_veas();
   for (const auto& p : s.parameters)
     if (p.key == "scenario.initial.veas_mps") v_low = std::min(v_low, p.lo);
-  out.gust_energy_m3ps2 = std::min(s.gust_energy_m3ps2, s.disturbance_norm * s.disturbance_norm * v_low);
+  out.gust_energy_m3ps2 =
+      std::min(s.gust_energy_m3ps2, s.disturbance_norm * s.disturbance_norm * v_low);
   if (s.one_minus_cosine && s.gust_grid >= 2) {
     std::vector<Realisation> grid;
     // Starts over the first 80 % of the horizon; a gust cut off at T has a smaller norm.
@@ -344,7 +364,8 @@ TakeoffSearchResult search_takeoff(const TakeoffSearchSettings& s) {
           r.gust = true;
           r.energy_m3ps2 = out.gust_energy_m3ps2;
           r.wind.resize(0);
-          r.gradient_m = s.gradient_min_m + (s.gradient_max_m - s.gradient_min_m) * i / (s.gust_grid - 1);
+          r.gradient_m =
+              s.gradient_min_m + (s.gradient_max_m - s.gradient_min_m) * i / (s.gust_grid - 1);
           r.start_s = s.t0_s + (s.tf_s - s.t0_s) * 0.8 * j / (s.gust_grid - 1);
           r.sign = sign;
           grid.push_back(r);
@@ -368,22 +389,28 @@ TakeoffSearchResult search_takeoff(const TakeoffSearchSettings& s) {
     };
     CompassOptions gc;
     gc.initial_step = 0.5 / (s.gust_grid - 1);
-    const AscentResult r = compass_ascent(g_objective, lower, upper, Eigen::Vector2d(gust.realisation.gradient_m, gust.realisation.start_s),
-                                          gust.evaluation.objective, gc);
+    const AscentResult r =
+        compass_ascent(g_objective, lower, upper,
+                       Eigen::Vector2d(gust.realisation.gradient_m, gust.realisation.start_s),
+                       gust.evaluation.objective, gc);
     gust.realisation.gradient_m = r.point(0);
     gust.realisation.start_s = r.point(1);
     gust.evaluation = search.evaluate_all({gust.realisation}, push)[0];
-    out.log.push_back(line_of("1-cos family (" + std::to_string(grid.size()) + " gusts + refinement)", gust, search.simulations(), t_start));
+    out.log.push_back(
+        line_of("1-cos family (" + std::to_string(grid.size()) + " gusts + refinement)", gust,
+                search.simulations(), t_start));
     out.best_gust = gust;
   }
   out.best = out.best_series;
-  if (out.best_gust && out.best_gust->evaluation.objective > out.best.evaluation.objective) out.best = *out.best_gust;
+  if (out.best_gust && out.best_gust->evaluation.objective > out.best.evaluation.objective)
+    out.best = *out.best_gust;
   out.simulations = search.simulations();
   out.seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
   return out;
 }
 
-std::string replay_command(const TakeoffSearchSettings& s, const Realisation& r, const std::string& dir) {
+std::string replay_command(const TakeoffSearchSettings& s, const Realisation& r,
+                           const std::string& dir) {
   std::ostringstream c;
   c << "hale sim --scenario " << dir << "/scenario.yaml --out " << dir << "/replay";
   for (const auto& o : run_overrides(s, r))
@@ -429,7 +456,9 @@ void write_realisation(const TakeoffSearchSettings& s, const TakeoffSearchResult
   }
   {
     std::ofstream f(dir + "/scenario.yaml");
-    f << "# The worst realisation found by hale worst-case; replay: " << replay_command(s, r, dir) << "\n" << root << "\n";
+    f << "# The worst realisation found by hale worst-case; replay: " << replay_command(s, r, dir)
+      << "\n"
+      << root << "\n";
     if (!f) throw InputError(dir + "/scenario.yaml: cannot write");
   }
   nlohmann::json j;
@@ -440,12 +469,18 @@ void write_realisation(const TakeoffSearchSettings& s, const TakeoffSearchResult
   j["reason"] = cand.evaluation.reason;
   j["nominal_final_altitude_m"] = result.nominal_final_altitude_m;
   j["final_altitude_m"] = cand.evaluation.final_altitude_m;
-  j["delta"] = {{"kind", r.delta.all_pass ? "all_pass" : "static"}, {"value", r.delta.value},
-                {"pole_radps", r.delta.all_pass ? nlohmann::json(r.delta.pole_radps) : nlohmann::json(nullptr)},
+  j["delta"] = {{"kind", r.delta.all_pass ? "all_pass" : "static"},
+                {"value", r.delta.value},
+                {"pole_radps",
+                 r.delta.all_pass ? nlohmann::json(r.delta.pole_radps) : nlohmann::json(nullptr)},
                 {"describe", r.delta.describe()}};
-  for (std::size_t i = 0; i < s.parameters.size(); ++i) j["parameters"][s.parameters[i].key] = r.parameters[i];
+  for (std::size_t i = 0; i < s.parameters.size(); ++i)
+    j["parameters"][s.parameters[i].key] = r.parameters[i];
   if (r.gust)
-    j["gust"] = {{"gradient_m", r.gradient_m}, {"energy_m3ps2", r.energy_m3ps2}, {"start_s", r.start_s}, {"sign", r.sign}};
+    j["gust"] = {{"gradient_m", r.gradient_m},
+                 {"energy_m3ps2", r.energy_m3ps2},
+                 {"start_s", r.start_s},
+                 {"sign", r.sign}};
   j["replay"] = replay_command(s, r, dir);
   std::ofstream f(dir + "/realisation.json");
   f << j.dump(2) << "\n";

@@ -41,8 +41,8 @@ struct TakeoffSearchSettings {
   double b = 0.0;             // disk bound, < 1
   double disturbance_norm = 0.0;
   Eigen::Vector3d wind_direction_e = Eigen::Vector3d::UnitZ();  // d > 0 blows along it
-  double t0_s = 0.0;  // horizon of the wind (release)
-  double tf_s = 0.0;  // T, the scenario's end
+  double t0_s = 0.0;                                            // horizon of the wind (release)
+  double tf_s = 0.0;                                            // T, the scenario's end
   std::vector<ParameterRange> parameters;  // empty: the nominal aircraft and airspeed
   int nodes = 41;
   // The 1-cos family (gradients in [gradient_min_m, gradient_max_m], any start in [t0, T)).
@@ -58,17 +58,17 @@ struct TakeoffSearchSettings {
   SearchObjective objective = SearchObjective::kFinalDeviation;
   std::vector<double> envelope_times_s, envelope_m;  // kEnvelopeRatio: linear in t
   int ascent_iterations = 4;
-  int rounds = 2;                // (wind ascent, compass of Delta and parameters) repetitions
-  int gust_grid = 7;             // gradients and starts of the 1-cos grid, each
+  int rounds = 2;     // (wind ascent, compass of Delta and parameters) repetitions
+  int gust_grid = 7;  // gradients and starts of the 1-cos grid, each
   int threads = 0;
 };
 
 struct Realisation {
-  bool gust = false;           // true: a 1-cos gust, false: a wind series
-  Eigen::VectorXd wind;        // series: node values (m/s along wind_direction_e)
+  bool gust = false;     // true: a 1-cos gust, false: a wind series
+  Eigen::VectorXd wind;  // series: node values (m/s along wind_direction_e)
   std::vector<double> node_times_s;
-  double gradient_m = 0.0;     // gust
-  double energy_m3ps2 = 0.0;   // gust: E_g, inside the L2 ball at the lowest airspeed flown
+  double gradient_m = 0.0;    // gust
+  double energy_m3ps2 = 0.0;  // gust: E_g, inside the L2 ball at the lowest airspeed flown
   double start_s = 0.0;
   double sign = 1.0;
   DiskDelta delta;
@@ -76,10 +76,10 @@ struct Realisation {
 };
 
 struct Evaluation {
-  double objective = 0.0;     // what the search maximises (sign * dh(T), or the envelope ratio)
-  double deviation_m = 0.0;   // dh(T) = h(T) - h_nom(T) (at the end of a run that ended early)
+  double objective = 0.0;         // what the search maximises (sign * dh(T), or the envelope ratio)
+  double deviation_m = 0.0;       // dh(T) = h(T) - h_nom(T) (at the end of a run that ended early)
   double final_altitude_m = 0.0;  // h at the run's last sample
-  double peak_ratio = 0.0;    // largest |dh(t)| / envelope(t) (kEnvelopeRatio)
+  double peak_ratio = 0.0;        // largest |dh(t)| / envelope(t) (kEnvelopeRatio)
   double peak_time_s = 0.0;
   std::string status = "ok";  // sim::to_string of the run
   std::string reason;
@@ -91,13 +91,13 @@ struct SearchCandidate {
 };
 
 struct TakeoffSearchResult {
-  SearchCandidate best;         // the largest of series and gust
+  SearchCandidate best;  // the largest of series and gust
   SearchCandidate best_series;
   std::optional<SearchCandidate> best_gust;
   double nominal_final_altitude_m = 0.0;
   double gust_energy_m3ps2 = 0.0;  // of the 1-cos family flown
-  double wind_l2_norm = 0.0;    // of the best series (= the disturbance norm)
-  int simulations = 0;          // every nonlinear run, references included
+  double wind_l2_norm = 0.0;       // of the best series (= the disturbance norm)
+  int simulations = 0;             // every nonlinear run, references included
   double seconds = 0.0;
   std::vector<std::string> log;  // one line per step
 };
@@ -112,7 +112,8 @@ void write_realisation(const TakeoffSearchSettings& settings, const TakeoffSearc
                        const SearchCandidate& candidate, const std::string& dir);
 
 // The command line that replays a realisation written to `dir`.
-std::string replay_command(const TakeoffSearchSettings& settings, const Realisation& r, const std::string& dir);
+std::string replay_command(const TakeoffSearchSettings& settings, const Realisation& r,
+                           const std::string& dir);
 
 // Shortest text that reads back to the same double.
 std::string exact_text(double v);

@@ -71,7 +71,8 @@ Eigen::VectorXd WindBasis::project(const iqc::Signal& signal, int channel) const
     const double a = times_[static_cast<std::size_t>(i)];
     const double h = (times_[static_cast<std::size_t>(i) + 1] - a) / kSub;
     for (int k = 0; k < kSub; ++k) {
-      for (const auto& [frac, weight] : {std::pair{0.0, 1.0}, std::pair{0.5, 4.0}, std::pair{1.0, 1.0}}) {
+      for (const auto& [frac, weight] :
+           {std::pair{0.0, 1.0}, std::pair{0.5, 4.0}, std::pair{1.0, 1.0}}) {
         const double s = (k + frac) / kSub;  // position in the interval, 0..1
         const double d = sample_at(signal, channel, a + (k + frac) * h);
         const double q = weight * h / 6.0 * d;
@@ -85,7 +86,8 @@ Eigen::VectorXd WindBasis::project(const iqc::Signal& signal, int channel) const
 
 double WindBasis::value(const Eigen::VectorXd& c, double t) const {
   if (t < times_.front() || t > times_.back()) return 0.0;
-  const auto k = std::min<std::size_t>(static_cast<std::size_t>((t - times_.front()) / spacing_), times_.size() - 2);
+  const auto k = std::min<std::size_t>(static_cast<std::size_t>((t - times_.front()) / spacing_),
+                                       times_.size() - 2);
   const double w = std::clamp((t - times_[k]) / spacing_, 0.0, 1.0);
   return (1.0 - w) * c(static_cast<Eigen::Index>(k)) + w * c(static_cast<Eigen::Index>(k) + 1);
 }

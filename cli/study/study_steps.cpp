@@ -686,6 +686,18 @@ json step_lower_bounds(const StudyConfig& c, const StepContext& x) {
   }
   std::sort(rows.begin(), rows.end(), [](const json& a, const json& b) { return a["b"] < b["b"]; });
   j["rows"] = rows;
+  log << "    the sandwich, |dh(T)| [m]: linear lower, nonlinear lower (a trajectory) and IQC upper, gap\n";
+  for (const json& r : rows) {
+    const auto text = [](const json& v, double scale = 1.0) {
+      std::ostringstream t;
+      t.precision(6);
+      if (v.is_null()) t << "-";
+      else t << scale * v.get<double>();
+      return t.str();
+    };
+    log << "      b = " << text(r["b"]) << ": " << text(r["linear_lower_m"]) << ", " << text(r["nonlinear_lower_m"])
+        << ", " << text(r["upper_m"]) << ", gap " << text(r["gap"], 100.0) << " %\n";
+  }
   Eigen::MatrixXd table(static_cast<Eigen::Index>(rows.size()), 6);
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const json& r = rows[i];

@@ -30,7 +30,7 @@ iqc:
 # disk Delta, then with the covered airspeed and with every campaign parameter; at other_bounds
 # further b of the sweep over the wind and Delta. Wind: piecewise linear on `nodes` points; the
 # 1-cos family on a grid of gust_grid gradients x gust_grid starts, both signs.
-lower_bounds: {other_bounds: 4, nodes: 41, iterations: 4, gust_grid: 7}
+lower_bounds: {enabled: true, other_bounds: 4, nodes: 41, iterations: 4, gust_grid: 7}
 
 monte_carlo:
   runs: 1000         # the campaign's own count unless set here

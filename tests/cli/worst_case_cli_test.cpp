@@ -37,11 +37,13 @@ TEST(WorstCaseCli, BadInputExits2NamingTheOption) {
 
 TEST(WorstCaseCli, LinearSearchLiesBelowTheIqcBound) {
   const std::string out = temp_dir("wc_linear");
-  const CliResult r = run_hale("worst-case --problem data/iqc/example_ltv20.yaml --bound 0.3 --json --out " + out);
+  const CliResult r =
+      run_hale("worst-case --problem data/iqc/example_ltv20.yaml --bound 0.3 --json --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   std::ifstream in(out + "/summary.json");
   const nlohmann::json j = nlohmann::json::parse(in);
-  const double upper = j["upper_m"], lower = j["linear_lower_m"], best_static = j["linear_best_static_m"];
+  const double upper = j["upper_m"], lower = j["linear_lower_m"],
+               best_static = j["linear_best_static_m"];
   EXPECT_LE(lower, upper * (1.0 + 1e-6));
   EXPECT_GE(lower, best_static);
   EXPECT_GT(lower, 0.5 * upper);  // the example's bound is within a few per cent of its members

@@ -2,6 +2,8 @@
 // ascent against the exact worst case of an LTV system (Gramian and adjoint), the linear lower
 // bound against the IQC bound above it and the engine's own sampled static members below it,
 // and the closure with an all-pass Delta against the closed loop written out by hand.
+#include "worstcase/linear_search.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,7 +14,6 @@
 #include "iqc/multiplier.hpp"
 #include "worstcase/ascent.hpp"
 #include "worstcase/disk_delta.hpp"
-#include "worstcase/linear_search.hpp"
 #include "worstcase/wind_basis.hpp"
 
 namespace hale::worstcase {
@@ -87,15 +88,21 @@ TEST(SphereAscent, ReachesTheExactNominalWorstCaseOfAnLtvSystem) {
   const double exact =
       iqc::nominal_gain_euclidean(closed, {0, 1, 0, 1}, p.horizon, p.settings.gramian).gamma;
   const WindBasis basis(p.horizon.t0_s, p.horizon.tf_s, 41);
-  const auto f = [&](const Eigen::VectorXd& c) { return simulate_final_output(closed, p.horizon, basis, c); };
-  const BatchObjective batch = [&](const std::vector<Eigen::VectorXd>& cs) { return evaluate_batch(f, cs, 2); };
+  const auto f = [&](const Eigen::VectorXd& c) {
+    return simulate_final_output(closed, p.horizon, basis, c);
+  };
+  const BatchObjective batch = [&](const std::vector<Eigen::VectorXd>& cs) {
+    return evaluate_batch(f, cs, 2);
+  };
   const Eigen::VectorXd start = basis.to_sphere(Eigen::VectorXd::Ones(41), 1.0);
   const AscentResult r = sphere_ascent(batch, basis, 1.0, start, f(start), {});
   EXPECT_GE(r.value, 0.99 * exact);
   EXPECT_LE(r.value, exact * (1.0 + 1e-6));  // no signal of unit norm does better
   EXPECT_NEAR(basis.l2_norm(r.point), 1.0, 1e-12);
   // Same result with one thread, bit for bit.
-  const BatchObjective single = [&](const std::vector<Eigen::VectorXd>& cs) { return evaluate_batch(f, cs, 1); };
+  const BatchObjective single = [&](const std::vector<Eigen::VectorXd>& cs) {
+    return evaluate_batch(f, cs, 1);
+  };
   const AscentResult r1 = sphere_ascent(single, basis, 1.0, start, f(start), {});
   EXPECT_EQ(r1.value, r.value);
   EXPECT_EQ(r1.point, r.point);

@@ -2,6 +2,8 @@
 // iteration, a small 1-cos grid): the same result for 1 and 2 threads, bit for bit; the worst
 // realisation written for `hale sim` replays to the same final altitude, bit for bit; and the
 // search's value is at least that of every start it was given (it never loses what it found).
+#include "worstcase/takeoff_search.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -10,7 +12,6 @@
 #include "sim/scenario.hpp"
 #include "sim/simulation.hpp"
 #include "tests/cli/cli_runner.hpp"
-#include "worstcase/takeoff_search.hpp"
 
 namespace hale::worstcase {
 namespace {
@@ -75,13 +76,16 @@ TEST(TakeoffSearch, EnvelopeObjectiveIsTheLargestRatioOfTheReplayedHistory) {
   const TakeoffSearchResult r = search_takeoff(s);
   const std::string dir = hale::testing::temp_dir("wc_envelope");
   write_realisation(s, r, r.best, dir);
-  const hale::testing::CliResult run = hale::testing::run_hale(replay_command(s, r.best.realisation, dir).substr(5));
+  const hale::testing::CliResult run =
+      hale::testing::run_hale(replay_command(s, r.best.realisation, dir).substr(5));
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const CsvTable t = read_csv(dir + "/replay/timeseries.csv");
-  sim::Scenario nominal = sim::load_scenario(s.scenario_file, {{"scenario.sensors.noise", "false"}});
+  sim::Scenario nominal =
+      sim::load_scenario(s.scenario_file, {{"scenario.sensors.noise", "false"}});
   nominal.wind.enabled = false;
   const sim::SimulationResult n = sim::simulate(nominal);
-  const Eigen::VectorXd time = t.col("time_s", dir), h = t.col("altitude_m", dir), hn = n.column("altitude_m");
+  const Eigen::VectorXd time = t.col("time_s", dir), h = t.col("altitude_m", dir),
+                        hn = n.column("altitude_m");
   ASSERT_EQ(h.size(), hn.size());
   double peak = 0.0;
   for (Eigen::Index i = 0; i < h.size(); ++i)
