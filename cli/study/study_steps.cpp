@@ -595,83 +595,124 @@ double covered_envelope_at_end(const StepContext& x) {
   const Eigen::VectorXd term = tt.col("max_abs_dev_altitude_m", "trajectory_term.csv");
   return last["bound_m"].get<double>() + term(term.size() - 1);
 }
+
+double number_or_nan(const json& v) { return v.is_null() ? std::nan("") : v.get<double>(); }
+
+// The largest |dh(t_end)| of the campaign, or NaN.
+double campaign_worst(const StepContext& x) {
+  const json& mc = (*x.done)["6-montecarlo"];
+  if (!mc.value("ok", false)) return std::nan("");
+  const json& end = mc["summary"]["deviation"]["end"];
+  return std::max(std::abs(end["min"].get<double>()), std::abs(end["max"].get<double>()));
+}
+
+// The search settings of the study: its scenario and model, the campaign's 1-cos family.
+worstcase::TakeoffSearchSettings base_search(const StudyConfig& c, const StepContext& x) {
+  worstcase::TakeoffSearchSettings s;
+  s.scenario_file = c.scenario_file;
+  s.model_overrides = c.model_overrides;
+  s.threads = x.threads;
+  s.nodes = c.lower_nodes;
+  s.ascent_iterations = c.lower_iterations;
+  s.gust_grid = c.lower_gust_grid;
+  cli::apply_campaign(c.campaign_file, c.scenario_file, false, s);
+  return s;
+}
+
+// A search at the design b that also varies the campaign's parameters (all of them, or only the
+// covered dispersion), started from the design's worst; written to dir, reported as JSON.
+json varied_search(const StudyConfig& c, const worstcase::TakeoffSearchSettings& design_settings,
+                   const worstcase::TakeoffSearchResult& design, bool all, const std::string& dir) {
+  worstcase::TakeoffSearchSettings s = design_settings;
+  cli::apply_campaign(c.campaign_file, c.scenario_file, true, s);
+  if (!all)
+    std::erase_if(s.parameters, [&](const worstcase::ParameterRange& r) { return r.key != c.trajectory_cover; });
+  s.warm_winds = {worstcase::wind_signal(design.best_series.realisation)};
+  s.warm_deltas = {design.best_series.realisation.delta};
+  s.rounds = 1;
+  const worstcase::TakeoffSearchResult r = worstcase::search_takeoff(s);
+  worstcase::write_realisation(s, r, r.best, dir);
+  json j;
+  j["parameters"] = json::array();
+  for (std::size_t i = 0; i < s.parameters.size(); ++i)
+    j["parameters"].push_back({{"key", s.parameters[i].key}, {"low", s.parameters[i].lo}, {"high", s.parameters[i].hi},
+                               {"worst", r.best.realisation.parameters[i]}});
+  j["deviation_m"] = r.best.evaluation.deviation_m;
+  j["lower_m"] = std::abs(r.best.evaluation.deviation_m);
+  j["status"] = r.best.evaluation.status;
+  j["delta"] = r.best.realisation.delta.describe();
+  j["kind"] = r.best.realisation.gust ? "one_minus_cosine" : "wind_series";
+  j["simulations"] = r.simulations;
+  j["seconds"] = r.seconds;
+  return j;
+}
+
+void log_sandwich(std::ostream& log, const json& rows) {
+  const auto text = [](const json& v, double scale = 1.0) {
+    std::ostringstream t;
+    t.precision(6);
+    if (v.is_null()) {
+      t << "-";
+    } else {
+      t << scale * v.get<double>();
+    }
+    return t.str();
+  };
+  log << "    the sandwich, |dh(T)| [m]: linear lower, nonlinear lower (a trajectory) and IQC upper, gap\n";
+  for (const json& r : rows)
+    log << "      b = " << text(r["b"]) << ": " << text(r["linear_lower_m"]) << ", " << text(r["nonlinear_lower_m"])
+        << ", " << text(r["upper_m"]) << ", gap " << text(r["gap"], 100.0) << " %\n";
+}
+
+void write_lower_bounds_csv(const std::string& path, const json& rows) {
+  Eigen::MatrixXd table(static_cast<Eigen::Index>(rows.size()), 6);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const json& r = rows[i];
+    table.row(static_cast<Eigen::Index>(i)) << r["b"].get<double>(), number_or_nan(r["upper_m"]),
+        r["linear_lower_m"].get<double>(), number_or_nan(r["nonlinear_lower_m"]), number_or_nan(r["mc_worst_m"]),
+        number_or_nan(r["gap"]);
+  }
+  write_csv_file(path, {"b", "iqc_upper_m", "linear_lower_m", "nonlinear_lower_m", "mc_worst_m", "gap"}, table);
+}
 }  // namespace
 
 json step_lower_bounds(const StudyConfig& c, const StepContext& x) {
   const auto t0 = std::chrono::steady_clock::now();
   std::ostream& log = *x.log;
-  const iqc::AnalysisProblem p = load_analysis_problem(x);
   json j;
   j["enabled"] = c.lower_bounds;
   if (!c.lower_bounds) return j;
-  worstcase::TakeoffSearchSettings base;
-  base.scenario_file = c.scenario_file;
-  base.model_overrides = c.model_overrides;
-  base.threads = x.threads;
-  base.nodes = c.lower_nodes;
-  base.ascent_iterations = c.lower_iterations;
-  base.gust_grid = c.lower_gust_grid;
-  cli::apply_campaign(c.campaign_file, c.scenario_file, false, base);
-  const json& mc = (*x.done)["6-montecarlo"];
-  double mc_worst = std::nan("");
-  if (mc.value("ok", false)) {
-    const json& end = mc["summary"]["deviation"]["end"];
-    mc_worst = std::max(std::abs(end["min"].get<double>()), std::abs(end["max"].get<double>()));
-  }
+  const iqc::AnalysisProblem p = load_analysis_problem(x);
+  const worstcase::TakeoffSearchSettings base = base_search(c, x);
+  const double mc_worst = campaign_worst(x);
   json rows = json::array();
 
   // At the design b: wind and Delta about the nominal trajectory (against the bound).
   log << "    design b = " << c.design_bound << ": wind and Delta\n";
   const worstcase::Sandwich design = worstcase::sandwich_at(p, c.design_bound, base);
-  worstcase::TakeoffSearchSettings done_settings = base;
-  worstcase::complete_search_settings(p, c.design_bound, done_settings);
-  worstcase::write_realisation(done_settings, *design.nonlinear, design.nonlinear->best, x.dir + "/worst-design");
+  worstcase::TakeoffSearchSettings design_settings = base;
+  worstcase::complete_search_settings(p, c.design_bound, design_settings);
+  worstcase::write_realisation(design_settings, *design.nonlinear, design.nonlinear->best, x.dir + "/worst-design");
   rows.push_back(sandwich_row(design, "nominal", mc_worst));
   for (const auto& l : design.nonlinear->log) log << "      " << l << "\n";
 
-  // Searches that also vary the campaign's parameters, started from the design's worst: the
-  // covered dispersion (against the envelope that covers it, at T) and all of them (reported).
-  const auto varied = [&](bool all) {
-    worstcase::TakeoffSearchSettings s = done_settings;
-    s.parameters.clear();
-    cli::apply_campaign(c.campaign_file, c.scenario_file, true, s);
-    if (!all) {
-      std::vector<worstcase::ParameterRange> kept;
-      for (const auto& r : s.parameters)
-        if (r.key == c.trajectory_cover) kept.push_back(r);
-      s.parameters = kept;
-    }
-    s.warm_winds = {worstcase::wind_signal(design.nonlinear->best_series.realisation)};
-    s.warm_deltas = {design.nonlinear->best_series.realisation.delta};
-    s.rounds = 1;
-    return std::pair{s, worstcase::search_takeoff(s)};
-  };
-  const double covered = covered_envelope_at_end(x);
-  json searches = json::object();
+  // With the covered dispersion (against the envelope that covers it, at T) and with every
+  // campaign parameter (reported: the aerodynamic factors are not covered by a bound yet).
+  json varied = json::object();
   for (const bool all : {false, true}) {
     if (!all && c.trajectory_cover.empty()) continue;
     const std::string name = all ? "all_parameters" : "covered_dispersion";
     log << "    design b: wind, Delta and " << (all ? "every campaign parameter" : c.trajectory_cover) << "\n";
-    const auto [s, r] = varied(all);
-    worstcase::write_realisation(s, r, r.best, x.dir + "/worst-" + name);
-    json sj;
-    sj["parameters"] = json::array();
-    for (std::size_t i = 0; i < s.parameters.size(); ++i)
-      sj["parameters"].push_back({{"key", s.parameters[i].key}, {"low", s.parameters[i].lo}, {"high", s.parameters[i].hi},
-                                  {"worst", r.best.realisation.parameters[i]}});
-    sj["deviation_m"] = r.best.evaluation.deviation_m;
-    sj["lower_m"] = std::abs(r.best.evaluation.deviation_m);
-    sj["status"] = r.best.evaluation.status;
-    sj["delta"] = r.best.realisation.delta.describe();
-    sj["kind"] = r.best.realisation.gust ? "one_minus_cosine" : "wind_series";
-    sj["simulations"] = r.simulations;
-    sj["seconds"] = r.seconds;
-    if (!all) sj["covered_envelope_at_end_m"] = std::isfinite(covered) ? json(covered) : json(nullptr);
-    searches[name] = sj;
-    log << "      |dh(T)| = " << std::abs(r.best.evaluation.deviation_m) << " m (" << r.simulations << " runs, "
-        << r.seconds << " s)\n";
+    json v = varied_search(c, design_settings, *design.nonlinear, all, x.dir + "/worst-" + name);
+    if (!all) {
+      const double covered = covered_envelope_at_end(x);
+      v["covered_envelope_at_end_m"] = std::isfinite(covered) ? json(covered) : json(nullptr);
+    }
+    log << "      |dh(T)| = " << v["lower_m"].get<double>() << " m (" << v["simulations"] << " runs, " << v["seconds"]
+        << " s)\n";
+    varied[name] = v;
   }
-  j["varied"] = searches;
+  j["varied"] = varied;
 
   // Further b of the sweep: wind and Delta, a shorter search, the sweep's bound.
   worstcase::TakeoffSearchSettings quick = base;
@@ -681,38 +722,14 @@ json step_lower_bounds(const StudyConfig& c, const StepContext& x) {
   for (const json& rec : other_bound_records(c, (*x.done)["3-bounds"])) {
     const double b = rec["b"];
     log << "    b = " << b << ": wind and Delta\n";
-    const worstcase::Sandwich sw = worstcase::sandwich_at(p, b, quick, rec["bound_m"].get<double>());
-    rows.push_back(sandwich_row(sw, "nominal", mc_worst));
+    rows.push_back(sandwich_row(worstcase::sandwich_at(p, b, quick, rec["bound_m"].get<double>()), "nominal", mc_worst));
   }
   std::sort(rows.begin(), rows.end(), [](const json& a, const json& b) { return a["b"] < b["b"]; });
   j["rows"] = rows;
-  log << "    the sandwich, |dh(T)| [m]: linear lower, nonlinear lower (a trajectory) and IQC upper, gap\n";
-  for (const json& r : rows) {
-    const auto text = [](const json& v, double scale = 1.0) {
-      std::ostringstream t;
-      t.precision(6);
-      if (v.is_null()) t << "-";
-      else t << scale * v.get<double>();
-      return t.str();
-    };
-    log << "      b = " << text(r["b"]) << ": " << text(r["linear_lower_m"]) << ", " << text(r["nonlinear_lower_m"])
-        << ", " << text(r["upper_m"]) << ", gap " << text(r["gap"], 100.0) << " %\n";
-  }
-  Eigen::MatrixXd table(static_cast<Eigen::Index>(rows.size()), 6);
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const json& r = rows[i];
-    const auto k = static_cast<Eigen::Index>(i);
-    table(k, 0) = r["b"];
-    table(k, 1) = r["upper_m"].is_null() ? std::nan("") : r["upper_m"].get<double>();
-    table(k, 2) = r["linear_lower_m"];
-    table(k, 3) = r["nonlinear_lower_m"].is_null() ? std::nan("") : r["nonlinear_lower_m"].get<double>();
-    table(k, 4) = mc_worst;
-    table(k, 5) = r["gap"].is_null() ? std::nan("") : r["gap"].get<double>();
-  }
-  write_csv_file(x.dir + "/lower_bounds.csv",
-                 {"b", "iqc_upper_m", "linear_lower_m", "nonlinear_lower_m", "mc_worst_m", "gap"}, table);
-  j["design_replay"] = worstcase::replay_command(done_settings, design.nonlinear->best.realisation,
-                                                 x.dir + "/worst-design");
+  log_sandwich(log, rows);
+  write_lower_bounds_csv(x.dir + "/lower_bounds.csv", rows);
+  j["design_replay"] =
+      worstcase::replay_command(design_settings, design.nonlinear->best.realisation, x.dir + "/worst-design");
   j["seconds"] = seconds_since(t0);
   return j;
 }
