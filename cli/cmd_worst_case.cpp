@@ -124,7 +124,10 @@ int run_worst_case(const std::vector<std::string>& args) {
       read_envelope(envelope_file, s);
     }
   }
+  if (std::filesystem::exists(out) && !std::filesystem::is_directory(out))
+    throw hale::InputError("--out", "", out, "an output folder (it exists and is not one)");
   std::filesystem::create_directories(out);
+  hale::check_output_file(out + "/summary.json");
   std::cerr << "hale worst-case: b = " << b << (scenario_file.empty() ? " (linear model only)" : "")
             << "\n";
   const wc::Sandwich sw = wc::sandwich_at(p, b, s);
@@ -134,7 +137,7 @@ int run_worst_case(const std::vector<std::string>& args) {
     wc::write_realisation(s, *sw.nonlinear, sw.nonlinear->best, out + "/worst");
     j["replay"] = wc::replay_command(s, sw.nonlinear->best.realisation, out + "/worst");
   }
-  std::ofstream(out + "/summary.json") << j.dump(2) << "\n";
+  hale::write_text_file(out + "/summary.json", j.dump(2) + "\n");
   if (vm.count("json")) {
     std::cout << j.dump(2) << "\n";
   } else {

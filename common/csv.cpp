@@ -1,7 +1,9 @@
 #include "common/csv.hpp"
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -94,12 +96,42 @@ void write_csv(std::ostream& out, const std::vector<std::string>& columns,
   }
 }
 
+void check_output_file(const std::string& path) {
+  namespace fs = std::filesystem;
+  if (path.empty()) throw InputError("output path", "", "", "a file path (it is empty)");
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(path, ec);
+  if (ec || !fs::exists(st) || fs::is_regular_file(st)) return;  // absent (or unreadable: open fails)
+  const char* kind = fs::is_directory(st)   ? "a directory"
+                     : fs::is_symlink(st)   ? "a symbolic link"
+                     : fs::is_fifo(st)      ? "a FIFO"
+                     : fs::is_socket(st)    ? "a socket"
+                     : fs::is_block_file(st) || fs::is_character_file(st) ? "a device"
+                                                                          : "not a regular file";
+  throw InputError(path, "output", kind, "an output path that is absent or a regular file");
+}
+
+TemporaryOutput::TemporaryOutput(std::string path) : path_(std::move(path)), tmp_(path_ + ".tmp") {
+  check_output_file(path_);
+  check_output_file(tmp_);
+}
+
+TemporaryOutput::~TemporaryOutput() {
+  if (!committed_) ::unlink(tmp_.c_str());
+}
+
+void TemporaryOutput::commit() {
+  if (std::rename(tmp_.c_str(), path_.c_str()) != 0)
+    throw InputError(path_ + ": cannot replace the file (" + std::string(std::strerror(errno)) + ")");
+  committed_ = true;
+}
+
 void write_text_file(const std::string& path, const std::string& text) {
   // Write a temporary file, sync it to disk, then rename: after a crash or power loss the file is
   // either the old one or the complete new one.
-  const std::string tmp = path + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw InputError(path + ": cannot write file");
+  TemporaryOutput out(path);
+  const int fd = ::open(out.tmp().c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0) throw InputError(path + ": cannot write file (" + std::string(std::strerror(errno)) + ")");
   std::size_t done = 0;
   while (done < text.size()) {
     const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
@@ -112,7 +144,7 @@ void write_text_file(const std::string& path, const std::string& text) {
   const bool synced = ::fsync(fd) == 0;
   ::close(fd);
   if (!synced) throw InputError(path + ": could not sync the file to disk");
-  std::filesystem::rename(tmp, path);
+  out.commit();
 }
 
 void write_csv_file(const std::string& path, const std::vector<std::string>& columns,

@@ -26,6 +26,26 @@ CsvTable read_csv(const std::string& path);
 void write_csv(std::ostream& out, const std::vector<std::string>& columns,
                const Eigen::MatrixXd& values);
 
+// An output path must be absent or a regular file: a directory, device, FIFO, socket or symbolic
+// link there is an InputError (writing through the temporary file and renaming it would replace
+// a device node or a folder's entry, or follow a link elsewhere).
+void check_output_file(const std::string& path);
+
+// Removes `tmp` unless commit() renamed it onto `path`: a failed write leaves no PATH.tmp.
+class TemporaryOutput {
+ public:
+  explicit TemporaryOutput(std::string path);  // checks `path` (check_output_file) and `tmp`
+  ~TemporaryOutput();
+  TemporaryOutput(const TemporaryOutput&) = delete;
+  TemporaryOutput& operator=(const TemporaryOutput&) = delete;
+  [[nodiscard]] const std::string& tmp() const { return tmp_; }
+  void commit();  // renames tmp onto path (InputError naming path on failure)
+
+ private:
+  std::string path_, tmp_;
+  bool committed_ = false;
+};
+
 // Writes to `path` through a temporary file renamed into place, so no half-written file remains.
 void write_csv_file(const std::string& path, const std::vector<std::string>& columns,
                     const Eigen::MatrixXd& values);

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "common/csv.hpp"
 #include "common/error.hpp"
 
 namespace hale {
@@ -166,7 +167,8 @@ MatContents read_mat_file(const std::string& path) {
 }
 
 void write_mat_file(const std::string& path, const MatContents& contents) {
-  const std::string tmp = path + ".tmp";
+  TemporaryOutput out(path);  // removes the temporary file if anything below throws
+  const std::string& tmp = out.tmp();
   {
     MatHandle mat(Mat_CreateVer(tmp.c_str(), nullptr, MAT_FT_MAT5));
     if (!mat) throw InputError(path + ": cannot create file");
@@ -196,10 +198,7 @@ void write_mat_file(const std::string& path, const MatContents& contents) {
       write_var(mat.get(), cell, path, name);
     }
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw InputError(path + ": cannot move the written file into place");
-  }
+  out.commit();
 }
 
 }  // namespace hale

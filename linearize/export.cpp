@@ -5,6 +5,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "common/csv.hpp"
 #include "common/error.hpp"
 #include "common/mat_io.hpp"
 #include "iqc/problem_file.hpp"
@@ -77,15 +78,7 @@ void write_problem_file(const std::string& path, const ProblemFileContent& c) {
   s << "    basis: all_pass\n";
   s << "    nu: " << c.basis_order << "\n";
   s << "    rho: " << c.basis_pole << "\n";
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp);
-    if (!f) throw InputError("cannot write " + tmp);
-    f << s.str();
-    if (!f) throw InputError("cannot write " + tmp);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw InputError("cannot rename " + tmp + " to " + path);
+  write_text_file(path, s.str());
 }
 
 }  // namespace hale::linearize

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "common/csv.hpp"
 #include "common/error.hpp"
 #include "linearize/export.hpp"
 #include "linearize/modal_analysis.hpp"
@@ -14,16 +15,6 @@ namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-void write_text_atomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp);
-    f << text;
-    if (!f) throw InputError("cannot write " + tmp);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw InputError("cannot rename " + tmp);
 }
 
 nlohmann::json modes_json(const std::vector<ModeInfo>& modes, const models::ModalModel& structure) {
@@ -210,7 +201,7 @@ void write_takeoff_analysis(const TakeoffAnalysis& a, const TakeoffAnalysisSetti
   if (ec)
     throw InputError(dir, "--out", dir, "a folder that can be created (" + ec.message() + ")");
   const std::string base = dir + "/";
-  write_text_atomic(base + "summary.json", summary_json(a, s).dump(2) + "\n");
+  write_text_file(base + "summary.json", summary_json(a, s).dump(2) + "\n");
   if (!a.ok) return;
   write_plant_file(base + "plant.mat", a.grid, a.plant);
   write_system_file(base + "analysis.mat", a.reduced);

@@ -8,6 +8,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include "common/csv.hpp"
 #include "common/error.hpp"
 
 namespace hale::mc {
@@ -65,7 +66,10 @@ JournalContents read_journal(const std::string& path) {
 JournalWriter::JournalWriter(const std::string& path, const std::string& fingerprint,
                              std::uint64_t valid_bytes)
     : path_(path) {
-  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
+  // Never through a link or onto a device: a dangling link would create its target elsewhere, and
+  // a resume would truncate it.
+  check_output_file(path);
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
   if (fd_ < 0) throw InputError(system_error(path, "cannot open journal"));
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     ::close(fd_);

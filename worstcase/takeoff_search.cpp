@@ -14,6 +14,7 @@
 #include <mutex>
 #include <sstream>
 
+#include "common/csv.hpp"
 #include "common/error.hpp"
 #include "models/gust.hpp"
 #include "models/wind_series.hpp"
@@ -454,13 +455,10 @@ void write_realisation(const TakeoffSearchSettings& s, const TakeoffSearchResult
     if (r.delta.all_pass) d["pole_radps"] = exact_text(r.delta.pole_radps);
     root["elevator_disk"] = d;
   }
-  {
-    std::ofstream f(dir + "/scenario.yaml");
-    f << "# The worst realisation found by hale worst-case; replay: " << replay_command(s, r, dir)
-      << "\n"
-      << root << "\n";
-    if (!f) throw InputError(dir + "/scenario.yaml: cannot write");
-  }
+  std::ostringstream yaml;
+  yaml << "# The worst realisation found by hale worst-case; replay: " << replay_command(s, r, dir) << "\n"
+       << root << "\n";
+  write_text_file(dir + "/scenario.yaml", yaml.str());
   nlohmann::json j;
   j["kind"] = r.gust ? "one_minus_cosine" : "wind_series";
   j["deviation_m"] = cand.evaluation.deviation_m;
@@ -482,8 +480,7 @@ void write_realisation(const TakeoffSearchSettings& s, const TakeoffSearchResult
                  {"start_s", r.start_s},
                  {"sign", r.sign}};
   j["replay"] = replay_command(s, r, dir);
-  std::ofstream f(dir + "/realisation.json");
-  f << j.dump(2) << "\n";
+  write_text_file(dir + "/realisation.json", j.dump(2) + "\n");
 }
 
 }  // namespace hale::worstcase

@@ -58,6 +58,19 @@ TEST(Journal, SecondWriterOnTheSameFileIsRefused) {
   EXPECT_THROW(JournalWriter(path, "abc", 0), InputError);
 }
 
+// A journal path that is a symbolic link (dangling: its target would be created elsewhere; on
+// resume, an existing target would be truncated) or a folder is refused; nothing is created.
+TEST(Journal, LinkOrFolderAtTheJournalPathIsRefused) {
+  const std::filesystem::path dir = std::filesystem::path(file_with("links.jsonl", "")).parent_path() / "links";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "folder.jsonl");
+  std::filesystem::create_symlink(dir / "elsewhere.jsonl", dir / "records.jsonl");
+  EXPECT_THROW(JournalWriter((dir / "records.jsonl").string(), "abc", 0), InputError);
+  EXPECT_FALSE(std::filesystem::exists(dir / "elsewhere.jsonl"));
+  EXPECT_THROW(JournalWriter((dir / "folder.jsonl").string(), "abc", 0), InputError);
+  EXPECT_TRUE(std::filesystem::is_directory(dir / "folder.jsonl"));
+}
+
 TEST(Record, JsonRoundTripIsBitExactAndStatusWordsAreInverse) {
   Campaign c;
   c.dispersions.resize(1);
