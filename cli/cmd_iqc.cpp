@@ -79,6 +79,7 @@ int run_iqc(const std::vector<std::string>& args) {
     throw hale::InputError("hale iqc: give --sweep-bound or --sweep-horizon, not both");
   if (!worst_out.empty() && (!sweep_bound.empty() || !sweep_horizon.empty()))
     throw hale::InputError("hale iqc: --worst-case-out needs a single analysis, not a sweep");
+  if (!worst_out.empty()) hale::check_output_file_option(worst_out, "--worst-case-out");
 
   hale::iqc::LoadedProblem loaded =
       hale::iqc::load_problem(problem_file, hale::cli::collect_overrides(sets));

@@ -5,6 +5,7 @@
 
 #include "cli/command.hpp"
 #include "cli/options.hpp"
+#include "common/csv.hpp"
 #include "common/error.hpp"
 #include "linearize/takeoff_analysis.hpp"
 #include "sim/scenario.hpp"
@@ -45,6 +46,7 @@ int run_linearize(const std::vector<std::string>& args) {
   if (!(extra_delay >= 0.0))
     throw hale::InputError("--extra-delay-s", "extra-delay-s", std::to_string(extra_delay),
                            ">= 0 s");
+  hale::prepare_output_folder(out, "--out");  // before the analysis, not after it
   const auto scenario = hale::sim::load_scenario(scenario_file, hale::cli::collect_overrides(sets));
   hale::linearize::TakeoffAnalysisSettings s;
   s.grid_s = grid;

@@ -3,6 +3,7 @@
 
 #include "cli/command.hpp"
 #include "cli/options.hpp"
+#include "common/csv.hpp"
 #include "sim/result_io.hpp"
 #include "sim/scenario.hpp"
 #include "sim/simulation.hpp"
@@ -21,6 +22,8 @@ int run_sim(const std::vector<std::string>& args) {
   po::variables_map vm;
   if (!hale::cli::parse_options("sim", "--scenario FILE --out DIR [--set key.path=value ...]", desc, args, vm))
     return 0;
+  hale::prepare_output_folder(out, "--out");  // before the run, not after it
+  for (const char* f : {"/timeseries.csv", "/summary.json"}) hale::check_output_file(out + f);
   const auto scenario = hale::sim::load_scenario(scenario_file, hale::cli::collect_overrides(sets));
   std::cerr << "hale sim: " << scenario_file << " (" << scenario.end_s << " s)\n";
   const auto result = hale::sim::simulate(scenario);

@@ -124,9 +124,7 @@ int run_worst_case(const std::vector<std::string>& args) {
       read_envelope(envelope_file, s);
     }
   }
-  if (std::filesystem::exists(out) && !std::filesystem::is_directory(out))
-    throw hale::InputError("--out", "", out, "an output folder (it exists and is not one)");
-  std::filesystem::create_directories(out);
+  hale::prepare_output_folder(out, "--out");
   hale::check_output_file(out + "/summary.json");
   std::cerr << "hale worst-case: b = " << b << (scenario_file.empty() ? " (linear model only)" : "")
             << "\n";

@@ -111,6 +111,31 @@ void check_output_file(const std::string& path) {
   throw InputError(path, "output", kind, "an output path that is absent or a regular file");
 }
 
+void prepare_output_folder(const std::string& dir, const std::string& option) {
+  namespace fs = std::filesystem;
+  if (dir.empty()) throw InputError(option, "", "", "an output folder path (it is empty)");
+  std::error_code ec;
+  const fs::file_status st = fs::status(dir, ec);
+  if (fs::exists(st) && !fs::is_directory(st))
+    throw InputError(option, "", dir, "an output folder (the path exists and is not a folder)");
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(option, "", dir, "an output folder that can be made (" + ec.message() + ")");
+}
+
+void check_output_file_option(const std::string& path, const std::string& option) {
+  namespace fs = std::filesystem;
+  if (path.empty()) throw InputError(option, "", "", "an output file path (it is empty)");
+  const fs::path parent = fs::path(path).parent_path();
+  std::error_code ec;
+  if (!parent.empty() && !fs::is_directory(parent, ec))
+    throw InputError(option, "", path, "a file in an existing folder (" + parent.string() + " is not one)");
+  try {
+    check_output_file(path);
+  } catch (const InputError& e) {
+    throw InputError(option, "", path, std::string("an output file: ") + e.what());
+  }
+}
+
 TemporaryOutput::TemporaryOutput(std::string path) : path_(std::move(path)), tmp_(path_ + ".tmp") {
   check_output_file(path_);
   check_output_file(tmp_);

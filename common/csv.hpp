@@ -31,6 +31,14 @@ void write_csv(std::ostream& out, const std::vector<std::string>& columns,
 // a device node or a folder's entry, or follow a link elsewhere).
 void check_output_file(const std::string& path);
 
+// A verb's output folder, made ready before any computation: `option` names it in errors. Empty,
+// an existing path that is not a folder, or a folder that cannot be made is an InputError.
+void prepare_output_folder(const std::string& dir, const std::string& option);
+
+// An output file given on the command line, checked before any computation: its folder must
+// exist, and the path itself pass check_output_file.
+void check_output_file_option(const std::string& path, const std::string& option);
+
 // Removes `tmp` unless commit() renamed it onto `path`: a failed write leaves no PATH.tmp.
 class TemporaryOutput {
  public:

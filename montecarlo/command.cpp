@@ -98,7 +98,7 @@ int run_campaign_command(const CampaignOptions& o, const BindFunction& bind, std
 
   if ((o.dry_run || o.only) && !execution.primary) return 0;
   if (o.dry_run) {
-    std::filesystem::create_directories(o.out_dir);
+    prepare_output_folder(o.out_dir, "--out");
     const std::string path = o.out_dir + "/samples.csv";
     write_text_file(path, sample_table_csv(campaign));
     out << "sampled table of " << campaign.runs << " runs written to " << path << "\n";
@@ -125,6 +125,7 @@ int run_campaign_command(const CampaignOptions& o, const BindFunction& bind, std
 
   const InterruptGuard guard;
   EngineOptions engine;
+  prepare_output_folder(o.out_dir, "--out");  // before the first run
   engine.out_dir = o.out_dir;
   engine.threads = o.threads;
   engine.resume = o.resume;

@@ -41,7 +41,7 @@ struct Step {
 int run_study(const StudyConfig& c, const StudyOptions& o, std::ostream& log) {
   check_study_inputs(c);  // bad input before any step spends compute on it
   const std::string fp = fingerprint(c);
-  fs::create_directories(o.out_dir);
+  prepare_output_folder(o.out_dir, "--out");
   const std::string marker = o.out_dir + "/study.json";
   if (fs::exists(marker) && !o.resume) {
     // A finished or interrupted study is never overwritten silently.

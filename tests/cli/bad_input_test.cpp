@@ -16,22 +16,58 @@ void expect_bad_input(const std::string& args, std::initializer_list<const char*
   const std::string out = temp_dir("bad");
   const CliResult r = run_hale(args + " --out " + out);
   EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
-  for (const char* f : fragments) EXPECT_NE(r.output.find(f), std::string::npos) << "missing '" << f << "' in: " << r.output;
+  for (const char* f : fragments)
+    EXPECT_NE(r.output.find(f), std::string::npos) << "missing '" << f << "' in: " << r.output;
   EXPECT_FALSE(std::filesystem::exists(out + "/timeseries.csv")) << "nothing half-written";
 }
 
+// An output that cannot be written is bad input found before the computation: no verb loads,
+// simulates or analyses first (each prints its progress line or result only after that).
+TEST(BadInput, OutputPathsAreCheckedBeforeComputing) {
+  const std::string dir = temp_dir("outputs");
+  std::filesystem::create_directories(dir);
+  const std::string file = dir + "/a-file";
+  std::ofstream(file) << "x\n";
+  const std::pair<std::string, std::string> cases[] = {
+      {"sim " + kScenario + " --out ''", "hale sim: data"},
+      {"sim " + kScenario + " --out " + file, "hale sim: data"},
+      {"linearize --scenario data/scenarios/takeoff.yaml --out " + file, "states:"},
+      {"iqc --problem data/iqc/example_ltv20.yaml --worst-case-out " + dir + "/missing/w.csv",
+       "bound "},
+      {"iqc --problem data/iqc/example_ltv20.yaml --worst-case-out " + dir, "bound "},
+      {"mc --campaign data/campaigns/takeoff.yaml --dry-run --out " + file, "sampled table"},
+      {"study --out " + file, "[1/"},
+      {"worst-case --problem data/iqc/example_ltv20.yaml --out " + file, "IQC upper"},
+  };
+  for (const auto& [args, progress] : cases) {
+    const CliResult r = run_hale(args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
+    EXPECT_EQ(r.output.find(progress), std::string::npos)
+        << "computed before failing: " << args << "\n"
+        << r.output;
+    EXPECT_TRUE(r.output.find("--out") != std::string::npos ||
+                r.output.find("--worst-case-out") != std::string::npos)
+        << args << "\n"
+        << r.output;
+  }
+  EXPECT_TRUE(std::filesystem::is_regular_file(file));
+}
+
 TEST(BadInput, UnreadableScenarioFile) {
-  expect_bad_input("sim --scenario data/scenarios/no-such-file.yaml", {"no-such-file.yaml", "cannot open"});
+  expect_bad_input("sim --scenario data/scenarios/no-such-file.yaml",
+                   {"no-such-file.yaml", "cannot open"});
 }
 
 TEST(BadInput, UnknownOverrideKeyIsNamed) {
-  expect_bad_input("sim " + kScenario + " --set aircraft.mass.weight_kg=1", {"aircraft.yaml", "mass.weight_kg"});
+  expect_bad_input("sim " + kScenario + " --set aircraft.mass.weight_kg=1",
+                   {"aircraft.yaml", "mass.weight_kg"});
   expect_bad_input("sim " + kScenario + " --set wing.chord=1", {"wing.chord", "scenario."});
 }
 
 TEST(BadInput, NonPositiveMassAndChord) {
   expect_bad_input("sim " + kScenario +
-                       " --set 'aircraft.mass={mass_kg: -5, cg_m: [0, 0, 0], inertia_kgm2: {ixx: 1, iyy: 1, izz: 1}}'",
+                       " --set 'aircraft.mass={mass_kg: -5, cg_m: [0, 0, 0], inertia_kgm2: {ixx: "
+                       "1, iyy: 1, izz: 1}}'",
                    {"mass.mass_kg", "-5", "> 0"});
   expect_bad_input("sim " + kScenario + " --set aircraft.surfaces.0.stations.1.chord_m=0",
                    {"surfaces.0.stations.1.chord_m", "> 0"});
@@ -39,12 +75,14 @@ TEST(BadInput, NonPositiveMassAndChord) {
 
 TEST(BadInput, InertiaNotPositiveDefinite) {
   expect_bad_input("sim " + kScenario +
-                       " --set 'aircraft.mass={mass_kg: 136, cg_m: [0, 0, 0], inertia_kgm2: {ixx: 1, iyy: 1, izz: 1, ixz: 5}}'",
+                       " --set 'aircraft.mass={mass_kg: 136, cg_m: [0, 0, 0], inertia_kgm2: {ixx: "
+                       "1, iyy: 1, izz: 1, ixz: 5}}'",
                    {"inertia", "positive definite"});
 }
 
 TEST(BadInput, MistypedValue) {
-  expect_bad_input("sim " + kScenario + " --set scenario.initial.veas_mps=fast", {"initial.veas_mps", "fast", "number"});
+  expect_bad_input("sim " + kScenario + " --set scenario.initial.veas_mps=fast",
+                   {"initial.veas_mps", "fast", "number"});
 }
 
 TEST(BadInput, NonMonotonicPolarTable) {
