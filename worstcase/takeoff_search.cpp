@@ -137,7 +137,8 @@ class Search {
   // Evaluates a batch in parallel; references of new parameter sets first (one run each).
   std::vector<Evaluation> evaluate_all(const std::vector<Realisation>& batch, double push) {
     for (const auto& r : batch)
-      if (r.delta.value != 0.0) (void)reference(r.parameters, cache_.load(run_overrides(s_, r)));
+      if (r.delta.value != 0.0 && !has_reference(r.parameters))
+        (void)reference(r.parameters, cache_.load(run_overrides(s_, r)));
     std::vector<Evaluation> out(batch.size());
     std::vector<Eigen::VectorXd> index(batch.size(), Eigen::VectorXd::Zero(1));
     for (std::size_t i = 0; i < batch.size(); ++i) index[i](0) = static_cast<double>(i);
@@ -160,6 +161,11 @@ class Search {
     const auto k = static_cast<std::size_t>(std::upper_bound(ts.begin(), ts.end(), t) - ts.begin());
     const double w = (t - ts[k - 1]) / (ts[k] - ts[k - 1]);
     return (1.0 - w) * s_.envelope_m[k - 1] + w * s_.envelope_m[k];
+  }
+
+  bool has_reference(const std::vector<double>& params) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return references_.count(params) > 0;
   }
 
   std::shared_ptr<const std::vector<double>> reference(const std::vector<double>& params,
