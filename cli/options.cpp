@@ -1,10 +1,26 @@
 #include "cli/options.hpp"
 
+#include <cmath>
 #include <iostream>
+#include <sstream>
 
 #include "common/error.hpp"
 
 namespace hale::cli {
+namespace {
+
+// Boost accepts "nan" and "inf" for a double option; no option of any verb means either.
+void require_finite_numbers(const std::string& verb, const po::variables_map& vm) {
+  for (const auto& [name, value] : vm) {
+    const auto* number = boost::any_cast<double>(&value.value());
+    if (number == nullptr || std::isfinite(*number)) continue;
+    std::ostringstream shown;
+    shown << *number;
+    throw InputError("hale " + verb, "--" + name, shown.str(), "a finite number");
+  }
+}
+
+}  // namespace
 
 bool parse_options(const std::string& verb, const std::string& usage,
                    po::options_description& desc, const std::vector<std::string>& args,
@@ -17,6 +33,7 @@ bool parse_options(const std::string& verb, const std::string& usage,
       return false;
     }
     po::notify(vm);
+    require_finite_numbers(verb, vm);
   } catch (const po::error& e) {
     throw InputError(std::string("hale ") + verb + ": " + e.what() + " (see --help)");
   }

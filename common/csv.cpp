@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "common/error.hpp"
+#include "common/input_file.hpp"
 
 namespace hale {
 namespace {
@@ -47,9 +48,32 @@ Eigen::VectorXd CsvTable::col(const std::string& name, const std::string& file) 
   return values.col(column(name, file));
 }
 
+Eigen::VectorXd CsvTable::col_in(const std::string& name, const std::string& file, double lo,
+                                 double hi) const {
+  Eigen::VectorXd c = col(name, file);
+  for (Eigen::Index i = 0; i < c.size(); ++i) {
+    if (c(i) >= lo && c(i) <= hi) continue;
+    std::ostringstream got, range;
+    got << c(i);
+    range << "values in [" << lo << ", " << hi << "] (data row " << i + 1 << ")";
+    throw InputError(file, name, got.str(), range.str());
+  }
+  return c;
+}
+
+void CsvTable::allow_only(const std::string& file,
+                          std::initializer_list<std::string_view> names) const {
+  std::string list;
+  for (const auto n : names) list += (list.empty() ? "" : ", ") + std::string(n);
+  for (const auto& c : columns) {
+    bool known = false;
+    for (const auto n : names) known = known || c == n;
+    if (!known) throw InputError(file, c, "<unknown column>", "columns among: " + list);
+  }
+}
+
 CsvTable read_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open file");
+  std::istringstream in(read_input_file(path));
   CsvTable table;
   std::vector<std::vector<double>> rows;
   std::string line;

@@ -3,8 +3,10 @@
 // ("time_s", "altitude_m", "elevator_deg"). Lines starting with '#' are comments.
 #include <Eigen/Core>
 
+#include <initializer_list>
 #include <ostream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace hale {
@@ -17,6 +19,13 @@ struct CsvTable {
   [[nodiscard]] int column(const std::string& name, const std::string& file) const;
   [[nodiscard]] bool has(const std::string& name) const;
   [[nodiscard]] Eigen::VectorXd col(const std::string& name, const std::string& file) const;
+  // A column whose every value lies in [lo, hi]; a value outside is an InputError naming the
+  // file, column, row and range.
+  [[nodiscard]] Eigen::VectorXd col_in(const std::string& name, const std::string& file, double lo,
+                                       double hi) const;
+  // Every column must be one of these: an extra or misspelled column is an InputError (it would
+  // otherwise be ignored silently).
+  void allow_only(const std::string& file, std::initializer_list<std::string_view> names) const;
 };
 
 // Reads a table; unreadable file, ragged rows or non-numeric cells are InputErrors with the line.

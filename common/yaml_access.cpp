@@ -1,9 +1,11 @@
 #include "common/yaml_access.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "common/error.hpp"
+#include "common/input_file.hpp"
 
 namespace hale {
 namespace {
@@ -13,6 +15,20 @@ std::string describe(const YAML::Node& n) {
   if (n.IsScalar()) return n.Scalar();
   if (n.IsSequence()) return "<list>";
   return "<map>";
+}
+
+std::string describe_limit() {
+  std::ostringstream e;
+  e << kMaxInputMagnitude;
+  return e.str();
+}
+
+std::string magnitude_limit() { return "a number of magnitude at most " + describe_limit(); }
+
+thread_local std::vector<KeyReadRecorder*> active_key_recorders;
+
+void note_key_read(const std::string& file, const std::string& key_path) {
+  for (KeyReadRecorder* r : active_key_recorders) r->add(file + "|" + key_path);
 }
 
 int line_of(const YAML::Node& n) { return n.IsDefined() ? n.Mark().line + 1 : -1; }
@@ -51,16 +67,45 @@ YAML::Node walk(YAML::Node root, const std::string& path, const std::string& fil
   return cur;
 }
 
+// yaml-cpp keeps every pair of a mapping and answers a lookup with the first, so a repeated key
+// would pass silently; a key that is itself a list or map ("? [a, b]: 1") is never looked up.
+void check_keys(const YAML::Node& node, const std::string& file, const std::string& path) {
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i)
+      check_keys(node[i], file, path + (path.empty() ? "" : ".") + std::to_string(i));
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::vector<std::string> seen;
+  for (const auto& kv : node) {
+    if (!kv.first.IsScalar())
+      throw InputError(file, path.empty() ? "<top level>" : path, describe(kv.first),
+                       "plain keys (a key that is a list or map is not allowed)",
+                       line_of(kv.first));
+    const std::string key = kv.first.Scalar();
+    const std::string key_path = path.empty() ? key : path + "." + key;
+    if (std::find(seen.begin(), seen.end(), key) != seen.end())
+      throw InputError(file, key_path, "a second '" + key + "'", "each key once in a map",
+                       line_of(kv.first));
+    seen.push_back(key);
+    check_keys(kv.second, file, key_path);
+  }
+}
+
 }  // namespace
 
 YAML::Node load_yaml_file(const std::string& path) {
+  const std::string text = read_input_file(path);
+  YAML::Node root;
   try {
-    return YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw InputError(path + ": cannot open file");
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw InputError(path + ": YAML error: " + e.msg);
   }
+  check_keys(root, path, "");
+  return root;
 }
 
 Override parse_override(const std::string& text) {
@@ -103,10 +148,14 @@ void apply_overrides(YAML::Node root, const Overrides& items, const std::string&
 double number_at_path(const YAML::Node& root, const std::string& path, const std::string& file) {
   const YAML::Node n = walk(YAML::Clone(root), path, file);
   try {
-    if (n.IsScalar()) return n.as<double>();
+    if (n.IsScalar()) {
+      const double v = n.as<double>();
+      if (std::isfinite(v) && std::abs(v) <= kMaxInputMagnitude) return v;
+    }
   } catch (const YAML::Exception&) {
   }
-  throw InputError(file, path, describe(n), "a number", line_of(n));
+  throw InputError(file, path, describe(n), "a finite number of magnitude at most " + describe_limit(),
+                   line_of(n));
 }
 
 std::string folder_of(const std::string& file) {
@@ -136,6 +185,7 @@ void YamlMap::fail(const std::string& key, const std::string& value,
 }
 
 bool YamlMap::has(const std::string& key) const {
+  if (!active_key_recorders.empty()) note_key_read(file_, key_path(key));
   const YAML::Node n = node_[key];
   return n.IsDefined() && !n.IsNull();
 }
@@ -155,6 +205,7 @@ double YamlMap::number(const std::string& key) const {
     fail(key, describe(n), "a number");
   }
   if (!std::isfinite(v)) fail(key, describe(n), "a finite number");
+  if (std::abs(v) > kMaxInputMagnitude) fail(key, describe(n), magnitude_limit());
   return v;
 }
 
@@ -248,6 +299,9 @@ std::vector<double> YamlMap::numbers(const std::string& key) const {
     try {
       const double v = n[i].as<double>();
       if (!std::isfinite(v)) throw YAML::Exception(YAML::Mark(), "");
+      if (std::abs(v) > kMaxInputMagnitude)
+        throw InputError(file_, key_path(key) + "." + std::to_string(i), describe(n[i]),
+                         magnitude_limit(), line_of(n[i]));
       out.push_back(v);
     } catch (const YAML::Exception&) {
       throw InputError(file_, key_path(key) + "." + std::to_string(i), describe(n[i]),
@@ -286,6 +340,14 @@ void YamlMap::allow_only(std::initializer_list<std::string_view> keys) const {
   }
 }
 
+KeyReadRecorder::KeyReadRecorder() { active_key_recorders.push_back(this); }
+
+KeyReadRecorder::~KeyReadRecorder() {
+  active_key_recorders.erase(
+      std::remove(active_key_recorders.begin(), active_key_recorders.end(), this),
+      active_key_recorders.end());
+}
+
 // ---- YamlList ---------------------------------------------------------------------------------
 
 YamlList::YamlList(YAML::Node node, std::string file, std::string path)
@@ -301,11 +363,11 @@ YamlMap YamlList::map(std::size_t i) const {
 double YamlList::number(std::size_t i) const {
   try {
     const double v = node_[i].as<double>();
-    if (std::isfinite(v)) return v;
+    if (std::isfinite(v) && std::abs(v) <= kMaxInputMagnitude) return v;
   } catch (const YAML::Exception&) {
   }
-  throw InputError(file_, path_ + "." + std::to_string(i), describe(node_[i]), "a finite number",
-                   line_of(node_[i]));
+  throw InputError(file_, path_ + "." + std::to_string(i), describe(node_[i]),
+                   "a finite number of magnitude at most " + describe_limit(), line_of(node_[i]));
 }
 
 }  // namespace hale

@@ -38,12 +38,17 @@ double number_at_path(const YAML::Node& root, const std::string& path, const std
 
 class YamlList;
 
+// No value of this toolkit's documents (SI units) reaches this magnitude: a number beyond it is
+// a typo or an overflow, reported at its own key rather than as a failure of what it feeds.
+inline constexpr double kMaxInputMagnitude = 1e12;
+
 // A mapping node with its file and key path.
 class YamlMap {
 public:
   YamlMap(YAML::Node node, std::string file, std::string path = "");
 
   [[nodiscard]] bool has(const std::string& key) const;
+  // Every number read is finite and of magnitude at most kMaxInputMagnitude.
   [[nodiscard]] double number(const std::string& key) const;
   [[nodiscard]] double number(const std::string& key, double fallback) const;
   // Required number in [lo, hi]; `expected` describes the range for the message.
@@ -102,6 +107,22 @@ private:
   YAML::Node node_;
   std::string file_;
   std::string path_;
+};
+
+// While alive, collects every key path asked for through a YamlMap on the constructing thread, as
+// "file|key.path". A key that a loader accepts but never reads is a key whose value is silently
+// ignored; the tests load the shipped documents under a recorder and require every key read.
+class KeyReadRecorder {
+ public:
+  KeyReadRecorder();
+  ~KeyReadRecorder();
+  KeyReadRecorder(const KeyReadRecorder&) = delete;
+  KeyReadRecorder& operator=(const KeyReadRecorder&) = delete;
+  [[nodiscard]] const std::vector<std::string>& reads() const { return reads_; }
+  void add(std::string read) { reads_.push_back(std::move(read)); }
+
+ private:
+  std::vector<std::string> reads_;
 };
 
 // The folder of a file path, with a trailing '/', or "" for a bare name.
