@@ -37,15 +37,19 @@ int run_linearize(const std::vector<std::string>& args) {
   if (!hale::cli::parse_options("linearize", "--scenario FILE --out DIR [--order N] [--grid-s DT]",
                                 desc, args, vm))
     return 0;
-  if (order < 0) throw hale::InputError("--order", "order", std::to_string(order), "an order >= 0");
-  if (!(grid > 0.0))
-    throw hale::InputError("--grid-s", "grid-s", std::to_string(grid), "a step > 0 s");
+  using hale::cli::require_option_in;
+  // The analysis model has a few dozen states; the takeoff a few tens of seconds, so a grid step
+  // below a millisecond only multiplies the export's size.
+  require_option_in("linearize", "--order", order, 0, 1000, "states (0: no reduction)");
+  require_option_in("linearize", "--grid-s", grid, 1e-3, 1.0, "s");
   if (!(bound > 0.0 && bound < 1.0))
-    throw hale::InputError("--bound", "bound", std::to_string(bound),
+    throw hale::InputError("hale linearize", "--bound", std::to_string(bound),
                            "0 < b < 1 (well-posed disk)");
-  if (!(extra_delay >= 0.0))
-    throw hale::InputError("--extra-delay-s", "extra-delay-s", std::to_string(extra_delay),
-                           ">= 0 s");
+  require_option_in("linearize", "--extra-delay-s", extra_delay, 0.0, 1.0, "s");
+  if (vm.count("gust-energy"))
+    require_option_in("linearize", "--gust-energy", energy, 1e-6, 1e3, "m^3/s^2");
+  if (vm.count("gust-airspeed-mps"))
+    require_option_in("linearize", "--gust-airspeed-mps", airspeed, 1.0, 100.0, "m/s");
   hale::prepare_output_folder(out, "--out");  // before the analysis, not after it
   const auto scenario = hale::sim::load_scenario(scenario_file, hale::cli::collect_overrides(sets));
   hale::linearize::TakeoffAnalysisSettings s;

@@ -62,10 +62,11 @@ int run_margins(const std::vector<std::string>& args) {
   if (!hale::cli::parse_options("margins", "--scenario FILE [--at TIME] [--modes] [--json]", desc,
                                 args, vm))
     return 0;
-  if (!(extra_delay >= 0.0))
-    throw hale::InputError("--extra-delay-s", "extra-delay-s", std::to_string(extra_delay),
-                           ">= 0 s");
+  hale::cli::require_option_in("margins", "--extra-delay-s", extra_delay, 0.0, 1.0, "s");
   const auto scenario = hale::sim::load_scenario(scenario_file, hale::cli::collect_overrides(sets));
+  if (vm.count("at"))
+    hale::cli::require_option_in("margins", "--at", at, 0.0, scenario.end_s,
+                                 "s (a time of the nominal run)");
   hale::linearize::ElevatorMarginSettings settings;
   if (vm.count("at")) settings.time_s = at;
   settings.extra_sensor_delay_s = extra_delay;

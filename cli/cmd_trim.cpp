@@ -29,7 +29,11 @@ int run_trim(const std::vector<std::string>& args) {
   if (!hale::cli::parse_options("trim", "--aircraft FILE --veas V [--altitude H] [--gamma-deg G]", desc,
                                 args, vm))
     return 0;
-  if (!(veas > 0.0)) throw hale::InputError("--veas", "veas", std::to_string(veas), "a speed > 0 m/s");
+  using hale::cli::require_option_in;
+  using namespace hale::sim;  // the envelope's limits
+  require_option_in("trim", "--veas", veas, kMinVeasMps, kMaxVeasMps, "m/s");
+  require_option_in("trim", "--altitude", altitude, kMinAltitudeM, kMaxAltitudeM, "m");
+  require_option_in("trim", "--gamma-deg", gamma_deg, -kMaxAbsGammaDeg, kMaxAbsGammaDeg, "deg");
   const auto ac = hale::models::load_aircraft(aircraft_file, hale::cli::collect_overrides(sets));
   const hale::sim::Dynamics dyn(ac);
   const auto t = hale::sim::trim(dyn, {veas, altitude, gamma_deg * std::numbers::pi / 180.0});
@@ -40,6 +44,7 @@ int run_trim(const std::vector<std::string>& args) {
     std::cout << std::setprecision(6);
     for (const auto& [k, v] : j.items()) std::cout << std::setw(20) << std::left << k << " " << v << "\n";
   }
+  if (!t.converged) std::cerr << "hale trim: no equilibrium found: " << t.reason << "\n";
   return t.converged ? 0 : 1;
 }
 }  // namespace

@@ -23,6 +23,7 @@ namespace wc = hale::worstcase;
 
 void read_envelope(const std::string& file, wc::TakeoffSearchSettings& s) {
   const hale::CsvTable t = hale::read_csv(file);
+  t.allow_only(file, {"time_s", "bound_m"});
   const Eigen::VectorXd times = t.col("time_s", file);
   const Eigen::VectorXd bounds = t.col("bound_m", file);
   for (Eigen::Index i = 0; i < times.size(); ++i) {
@@ -101,8 +102,9 @@ int run_worst_case(const std::vector<std::string>& args) {
     throw hale::InputError("--vary-parameters", "", "",
                            "a --campaign whose dispersions give the ranges");
   const hale::iqc::AnalysisProblem p = hale::iqc::load_problem(problem_file).problem;
+  if (vm.count("bound")) hale::cli::require_option_in("worst-case", "--bound", bound, 0.0, 0.999, "");
   double b = bound;
-  if (b < 0.0)
+  if (!vm.count("bound"))
     for (const auto& blk : p.uncertainty.blocks())
       if (blk->has_bound()) b = blk->bound();
   if (!(b >= 0.0 && b < 1.0))

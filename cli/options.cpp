@@ -40,6 +40,15 @@ bool parse_options(const std::string& verb, const std::string& usage,
   return true;
 }
 
+void require_option_in(const std::string& verb, const std::string& option, double value, double lo,
+                       double hi, const std::string& unit) {
+  if (value >= lo && value <= hi) return;
+  std::ostringstream got, range;
+  got << value;
+  range << "a value in [" << lo << ", " << hi << "]" << (unit.empty() ? "" : " " + unit);
+  throw InputError("hale " + verb, option, got.str(), range.str());
+}
+
 Overrides collect_overrides(const std::vector<std::string>& set_args) {
   Overrides out;
   for (const auto& s : set_args) out.push_back(parse_override(s));

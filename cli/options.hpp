@@ -18,6 +18,11 @@ bool parse_options(const std::string& verb, const std::string& usage,
                    po::options_description& desc, const std::vector<std::string>& args,
                    po::variables_map& vm);
 
+// A numeric option's value must lie in [lo, hi]; otherwise an InputError naming the verb, the
+// option, the value and the range with its unit.
+void require_option_in(const std::string& verb, const std::string& option, double value, double lo,
+                       double hi, const std::string& unit);
+
 // Converts the collected --set strings into overrides.
 Overrides collect_overrides(const std::vector<std::string>& set_args);
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 #include <sstream>
+#include <string>
 
 #include "common/error.hpp"
 
@@ -11,10 +12,32 @@ namespace {
 
 constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 
+// Ranges of fcs.yaml, wide enough for the laws of any aircraft: the shipped gains are 0.01-1.5,
+// its rate limits 0.5-60 per second, and a servo's rate limit in actuators.yaml is at most 1e4
+// deg/s.
+constexpr double kMaxGain = 1000.0;
+constexpr double kMaxTimeConstantS = 100.0;
+constexpr double kMaxSurfaceRateDegps = 1e4;
+constexpr double kMaxThrottleRatePerS = 100.0;
+constexpr double kMaxIntegratorLimitDeg = 90.0;
+constexpr double kMaxCommandRateDegps = 100.0;   // attitude and bank command rates
+constexpr double kMaxReferenceRateMps2 = 100.0;  // EAS and climb-rate reference rates
+
 std::string text_of(double v) {
   std::ostringstream s;
   s << v;
   return s.str();
+}
+
+// A required number in (0, hi]; the message names the range.
+double positive_at_most(const YamlMap& m, const std::string& key, double hi) {
+  const double v = m.number(key);
+  if (!(v > 0.0 && v <= hi)) {
+    std::ostringstream e;
+    e << "a number in (0, " << hi << "] (> 0 and at most " << hi << ")";
+    m.fail(key, m.text(key), e.str());
+  }
+  return v;
 }
 
 // {min_deg, max_deg, rate_max_degps} of a surface, converted to rad.
@@ -24,7 +47,7 @@ CommandLimits read_surface(const YamlMap& m) {
   c.min = m.number_in("min_deg", -90.0, 0.0) * kRadPerDeg;
   c.max = m.number_in("max_deg", 0.0, 90.0) * kRadPerDeg;
   if (!(c.max > c.min)) m.fail("max_deg", text_of(c.max / kRadPerDeg), "a value above min_deg");
-  c.rate_max_per_s = m.positive("rate_max_degps") * kRadPerDeg;
+  c.rate_max_per_s = positive_at_most(m, "rate_max_degps", kMaxSurfaceRateDegps) * kRadPerDeg;
   return c;
 }
 
@@ -34,15 +57,18 @@ CommandLimits read_throttle(const YamlMap& m) {
   c.min = m.number_in("min", 0.0, 1.0);
   c.max = m.number_in("max", 0.0, 1.0);
   if (!(c.max > c.min)) m.fail("max", text_of(c.max), "a value above min");
-  c.rate_max_per_s = m.positive("rate_max_per_s");
+  c.rate_max_per_s = positive_at_most(m, "rate_max_per_s", kMaxThrottleRatePerS);
   return c;
 }
 
-// A gain: finite and >= 0. The signs of the laws are fixed by their structure (docs/fcs.md), so a
+// A gain in [0, kMaxGain]. The signs of the laws are fixed by their structure (docs/fcs.md), so a
 // negative gain would turn a feedback loop into a destabilising one.
 double gain(const YamlMap& m, const std::string& key) {
   const double v = m.number(key);
-  if (v < 0.0) m.fail(key, text_of(v), "a gain >= 0 (signs are fixed by the law structure)");
+  if (!(v >= 0.0 && v <= kMaxGain))
+    m.fail(key, m.text(key),
+           "a gain in [0, " + text_of(kMaxGain) +
+               "] (a gain >= 0: signs are fixed by the law structure)");
   return v;
 }
 
@@ -74,7 +100,8 @@ ControlLaws load_control_laws(const YamlMap& root) {
 
   const auto transition = root.map("transition");
   transition.allow_only({"fade_time_constant_s"});
-  laws.fade_time_constant_s = transition.positive("fade_time_constant_s");
+  laws.fade_time_constant_s =
+      positive_at_most(transition, "fade_time_constant_s", kMaxTimeConstantS);
 
   const auto surfaces = root.map("surfaces");
   surfaces.allow_only({"elevator", "aileron", "rudder", "throttle"});
@@ -96,7 +123,8 @@ ControlLaws load_control_laws(const YamlMap& root) {
   laws.pitch.k_theta = gain(pitch, "k_theta");
   laws.pitch.k_theta_i_per_s = gain(pitch, "k_theta_i_per_s");
   laws.pitch.k_q_s = gain(pitch, "k_q_s");
-  laws.pitch.integrator_limit_rad = pitch.positive("integrator_limit_deg") * kRadPerDeg;
+  laws.pitch.integrator_limit_rad =
+      positive_at_most(pitch, "integrator_limit_deg", kMaxIntegratorLimitDeg) * kRadPerDeg;
   {
     const auto tc = pitch.map("theta_cmd");
     tc.allow_only({"min_deg", "max_deg", "rate_max_degps"});
@@ -104,7 +132,8 @@ ControlLaws load_control_laws(const YamlMap& root) {
     laws.pitch.theta_cmd.max = tc.number_in("max_deg", -60.0, 60.0) * kRadPerDeg;
     if (!(laws.pitch.theta_cmd.max > laws.pitch.theta_cmd.min))
       tc.fail("max_deg", text_of(laws.pitch.theta_cmd.max / kRadPerDeg), "a value above min_deg");
-    laws.pitch.theta_cmd.rate_max_per_s = tc.positive("rate_max_degps") * kRadPerDeg;
+    laws.pitch.theta_cmd.rate_max_per_s =
+        positive_at_most(tc, "rate_max_degps", kMaxCommandRateDegps) * kRadPerDeg;
   }
 
   const auto speed = root.map("speed");
@@ -112,8 +141,10 @@ ControlLaws load_control_laws(const YamlMap& root) {
       {"k_v_rad_per_mps", "k_v_i_rad_per_m", "integrator_limit_deg", "veas_ref_rate_max_mps2"});
   laws.speed.k_v_rad_per_mps = gain(speed, "k_v_rad_per_mps");
   laws.speed.k_v_i_rad_per_m = gain(speed, "k_v_i_rad_per_m");
-  laws.speed.integrator_limit_rad = speed.positive("integrator_limit_deg") * kRadPerDeg;
-  laws.speed.veas_ref_rate_max_mps2 = speed.positive("veas_ref_rate_max_mps2");
+  laws.speed.integrator_limit_rad =
+      positive_at_most(speed, "integrator_limit_deg", kMaxIntegratorLimitDeg) * kRadPerDeg;
+  laws.speed.veas_ref_rate_max_mps2 =
+      positive_at_most(speed, "veas_ref_rate_max_mps2", kMaxReferenceRateMps2);
 
   const auto climb = root.map("climb");
   climb.allow_only(
@@ -121,20 +152,23 @@ ControlLaws load_control_laws(const YamlMap& root) {
   laws.climb.k_hdot_per_mps = gain(climb, "k_hdot_per_mps");
   laws.climb.k_hdot_i_per_m = gain(climb, "k_hdot_i_per_m");
   laws.climb.k_theta_rad_per_mps = gain(climb, "k_theta_rad_per_mps");
-  laws.climb.climb_rate_ref_rate_max_mps2 = climb.positive("climb_rate_ref_rate_max_mps2");
+  laws.climb.climb_rate_ref_rate_max_mps2 =
+      positive_at_most(climb, "climb_rate_ref_rate_max_mps2", kMaxReferenceRateMps2);
 
   const auto roll = root.map("roll");
   roll.allow_only({"k_phi", "k_phi_i_per_s", "k_p_s", "integrator_limit_deg", "phi_cmd"});
   laws.roll.k_phi = gain(roll, "k_phi");
   laws.roll.k_phi_i_per_s = gain(roll, "k_phi_i_per_s");
   laws.roll.k_p_s = gain(roll, "k_p_s");
-  laws.roll.integrator_limit_rad = roll.positive("integrator_limit_deg") * kRadPerDeg;
+  laws.roll.integrator_limit_rad =
+      positive_at_most(roll, "integrator_limit_deg", kMaxIntegratorLimitDeg) * kRadPerDeg;
   {
     const auto pc = roll.map("phi_cmd");
     pc.allow_only({"max_deg", "rate_max_degps"});
     laws.roll.phi_cmd.max = pc.number_in("max_deg", 0.0, 60.0) * kRadPerDeg;
     laws.roll.phi_cmd.min = -laws.roll.phi_cmd.max;
-    laws.roll.phi_cmd.rate_max_per_s = pc.positive("rate_max_degps") * kRadPerDeg;
+    laws.roll.phi_cmd.rate_max_per_s =
+        positive_at_most(pc, "rate_max_degps", kMaxCommandRateDegps) * kRadPerDeg;
   }
 
   const auto yaw = root.map("yaw_damper");

@@ -37,10 +37,14 @@ FlightPathSchedule::FlightPathSchedule(std::vector<double> time_s, std::vector<d
 
 FlightPathSchedule FlightPathSchedule::from_csv(const std::string& path) {
   const CsvTable t = read_csv(path);
+  t.allow_only(path, {"time_s", "veas_mps", "climb_rate_mps"});
+  // The envelope of the scenario's speeds; climb rates of the aircraft's order (a few m/s).
+  constexpr double kMaxVeasMps = 100.0, kMaxClimbRateMps = 50.0;
   std::vector<double> climb;
-  if (t.has("climb_rate_mps")) climb = to_vector(t.col("climb_rate_mps", path));
-  return {to_vector(t.col("time_s", path)), to_vector(t.col("veas_mps", path)), std::move(climb),
-          path};
+  if (t.has("climb_rate_mps"))
+    climb = to_vector(t.col_in("climb_rate_mps", path, -kMaxClimbRateMps, kMaxClimbRateMps));
+  return {to_vector(t.col_in("time_s", path, 0.0, 1e6)),
+          to_vector(t.col_in("veas_mps", path, 0.0, kMaxVeasMps)), std::move(climb), path};
 }
 
 FlightPathCommand FlightPathSchedule::at(double time_s) const {

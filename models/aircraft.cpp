@@ -6,13 +6,34 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "common/error.hpp"
 
 namespace hale::models {
 namespace {
 constexpr double kPi = std::numbers::pi;
+
+// Ranges of aircraft.yaml, wide enough for any flexible aircraft from a model glider to a
+// Helios-class 75 m, 700 kg flying wing or a transport aircraft; a unit slip is still refused.
+constexpr double kMaxAreaM2 = 1e4;
+constexpr double kMaxSpanM = 500.0;
+constexpr double kMaxChordM = 100.0;
+constexpr double kMaxMassKg = 1e6;
+constexpr double kMaxInertiaKgm2 = 1e10;
+
+// A required number in (0, hi]; the message names the range.
+double positive_at_most(const YamlMap& m, const std::string& key, double hi) {
+  const double v = m.number(key);
+  if (!(v > 0.0 && v <= hi)) {
+    std::ostringstream e;
+    e << "a number in (0, " << hi << "] (> 0 and at most " << hi << ")";
+    m.fail(key, m.text(key), e.str());
+  }
+  return v;
+}
 
 // Keys of aircraft.yaml that name another data file; overrides "structure.x.y" go to that file.
 constexpr std::array<const char*, 4> kFileKeys = {"structure", "propulsion", "actuators", "sensors"};
@@ -69,13 +90,16 @@ RigidBodyMass read_mass(const YamlMap& top, const ModalModel& structure) {
     out.properties = structure.mass_properties();
   } else {
     m.allow_only({"mass_kg", "cg_m", "inertia_kgm2"});
-    out.properties.mass_kg = m.positive("mass_kg");
+    out.properties.mass_kg = positive_at_most(m, "mass_kg", kMaxMassKg);
     out.properties.cg_b_m = vector3(m, "cg_m");
     const YamlMap in = m.map("inertia_kgm2");
     in.allow_only({"ixx", "iyy", "izz", "ixz"});
     const double ixz = in.number("ixz", 0.0);
     Eigen::Matrix3d inertia;
-    inertia << in.positive("ixx"), 0.0, -ixz, 0.0, in.positive("iyy"), 0.0, -ixz, 0.0, in.positive("izz");
+    const double ixx = positive_at_most(in, "ixx", kMaxInertiaKgm2);
+    const double iyy = positive_at_most(in, "iyy", kMaxInertiaKgm2);
+    const double izz = positive_at_most(in, "izz", kMaxInertiaKgm2);
+    inertia << ixx, 0.0, -ixz, 0.0, iyy, 0.0, -ixz, 0.0, izz;
     out.properties.inertia_cg_kgm2 = inertia;
   }
   const Eigen::LLT<Eigen::Matrix3d> llt(out.properties.inertia_cg_kgm2);
@@ -222,7 +246,7 @@ void read_aerodynamics(const YamlMap& top, Aircraft& ac) {
 void read_loads(const YamlMap& top, Aircraft& ac) {
   if (!top.has("loads")) return;
   const YamlMap l = top.map("loads");
-  l.allow_only({"stations_y_m", "elastic_axis_chord_fraction"});
+  l.allow_only({"stations_y_m"});
   const auto ys = l.numbers("stations_y_m");
   const double half_span = ac.reference.span_m / 2.0;
   for (std::size_t i = 0; i < ys.size(); ++i) {
@@ -288,7 +312,9 @@ std::shared_ptr<const Aircraft> load_aircraft(const std::string& path, const Ove
   ac->name = top.text("name");
   const YamlMap ref = top.map("reference");
   ref.allow_only({"area_m2", "span_m", "chord_m"});
-  ac->reference = {ref.positive("area_m2"), ref.positive("span_m"), ref.positive("chord_m")};
+  ac->reference = {positive_at_most(ref, "area_m2", kMaxAreaM2),
+                   positive_at_most(ref, "span_m", kMaxSpanM),
+                   positive_at_most(ref, "chord_m", kMaxChordM)};
   ac->n_modes = ac->structure.mode_count();
 
   ac->mass = read_mass(top, ac->structure);

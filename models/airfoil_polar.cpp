@@ -81,10 +81,13 @@ double AirfoilPolar::lift(double alpha_rad, double& slope_per_rad) const {
 
 AirfoilPolar load_airfoil_polar(const std::string& path) {
   const CsvTable t = read_csv(path);
+  t.allow_only(path, {"alpha_deg", "cl", "cd", "cm"});
+  // A section coefficient beyond a few units is no airfoil (thin-plate theory peaks near 2).
+  constexpr double kMaxSectionCoefficient = 10.0;
   const Eigen::VectorXd a = t.col("alpha_deg", path);
-  const Eigen::VectorXd cl = t.col("cl", path);
-  const Eigen::VectorXd cd = t.col("cd", path);
-  const Eigen::VectorXd cm = t.col("cm", path);
+  const Eigen::VectorXd cl = t.col_in("cl", path, -kMaxSectionCoefficient, kMaxSectionCoefficient);
+  const Eigen::VectorXd cd = t.col_in("cd", path, 0.0, kMaxSectionCoefficient);
+  const Eigen::VectorXd cm = t.col_in("cm", path, -kMaxSectionCoefficient, kMaxSectionCoefficient);
   if (a.size() < 4) throw InputError(path, "alpha_deg", std::to_string(a.size()) + " rows", "at least 4 rows");
   std::vector<double> ar(a.size()), clv(a.size()), cdv(a.size()), cmv(a.size());
   for (Eigen::Index i = 0; i < a.size(); ++i) {

@@ -31,20 +31,32 @@ double gust_l2_norm(double spatial_energy_m3ps2, double airspeed_mps) noexcept {
   return std::sqrt(gust_time_energy_m2ps(spatial_energy_m3ps2, airspeed_mps));
 }
 
+namespace {
+// Certification gusts have gradients of 9 to 107 m (30 to 350 ft) and design velocities below
+// 30 m/s; the ranges leave room for any study while refusing typos and unit slips.
+constexpr double kMinGradientM = 1.0;
+constexpr double kMaxGradientM = 500.0;
+constexpr double kMaxAmplitudeMps = 100.0;
+constexpr double kMaxEnergyM3ps2 = 1e7;  // 3/4 U^2 H with U = 100 m/s and H = 500 m is 3.75e6
+constexpr double kMaxStartS = 1e4;
+}  // namespace
+
 GustParams load_gust(const YamlMap& map, double heading_rad) {
   map.allow_only({"gradient_m", "amplitude_mps", "energy_m3ps2", "start_s", "direction", "sign"});
   GustParams g;
-  g.gradient_m = map.positive("gradient_m");
+  g.gradient_m = map.number_in("gradient_m", kMinGradientM, kMaxGradientM);
   const bool has_amplitude = map.has("amplitude_mps");
   if (has_amplitude == map.has("energy_m3ps2")) {
     map.fail(has_amplitude ? "energy_m3ps2" : "amplitude_mps",
              has_amplitude ? "both given" : "<missing>",
              "exactly one of amplitude_mps and energy_m3ps2");
   }
-  g.amplitude_mps = has_amplitude ? map.number("amplitude_mps")
-                                  : gust_amplitude_for_energy(
-                                        map.number_in("energy_m3ps2", 0.0, 1e9), g.gradient_m);
-  g.start_time_s = map.number("start_s");
+  g.amplitude_mps =
+      has_amplitude
+          ? map.number_in("amplitude_mps", -kMaxAmplitudeMps, kMaxAmplitudeMps)
+          : gust_amplitude_for_energy(map.number_in("energy_m3ps2", 0.0, kMaxEnergyM3ps2),
+                                      g.gradient_m);
+  g.start_time_s = map.number_in("start_s", 0.0, kMaxStartS);
 
   const Eigen::Vector3d forward_e(std::cos(heading_rad), std::sin(heading_rad), 0.0);
   if (map.node()["direction"].IsSequence()) {

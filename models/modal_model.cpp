@@ -225,6 +225,7 @@ ModalModel read_modal_import(const YamlMap& modal) {
   // Grid: a beam line ordered by y, with lumped masses for the mass properties.
   const std::string grid_file = modal.file_path("grid");
   const CsvTable grid = read_csv(grid_file);
+  grid.allow_only(grid_file, {"node", "x_m", "y_m", "z_m", "mass_kg"});
   const Eigen::Index nodes = grid.values.rows();
   if (nodes < 2)
     throw InputError(grid_file, modal.key_path("grid"), std::to_string(nodes) + " grid points",
@@ -256,6 +257,7 @@ ModalModel read_modal_import(const YamlMap& modal) {
   // Shapes: one row per (node, mode).
   const std::string shapes_file = modal.file_path("shapes");
   const CsvTable shapes = read_csv(shapes_file);
+  shapes.allow_only(shapes_file, {"node", "mode", "ux", "uy", "uz", "rx", "ry", "rz"});
   const std::array<const char*, 6> comp = {"ux", "uy", "uz", "rx", "ry", "rz"};
   std::array<int, 6> col{};
   for (std::size_t k = 0; k < 6; ++k) col[k] = shapes.column(comp[k], shapes_file);
@@ -301,12 +303,22 @@ ModalModel read_modal_import(const YamlMap& modal) {
     const YamlMap mp = modal.map("mass_properties");
     mp.allow_only({"mass_kg", "cg_b_m", "ixx_kgm2", "iyy_kgm2", "izz_kgm2", "ixy_kgm2", "ixz_kgm2",
                    "iyz_kgm2"});
-    d.mass_properties.mass_kg = mp.positive("mass_kg");
+    // The ranges of a beam structure's masses (structure_definition.cpp).
+    constexpr double kMaxMassKg = 1e6;
+    constexpr double kMaxInertiaKgm2 = 1e10;
+    d.mass_properties.mass_kg = mp.number("mass_kg");
+    if (!(d.mass_properties.mass_kg > 0.0 && d.mass_properties.mass_kg <= kMaxMassKg)) {
+      std::ostringstream e;
+      e << "a number in (0, " << kMaxMassKg << "] (> 0 and at most " << kMaxMassKg << ")";
+      mp.fail("mass_kg", mp.text("mass_kg"), e.str());
+    }
     const auto cg = mp.numbers("cg_b_m");
     if (cg.size() != 3) mp.fail("cg_b_m", std::to_string(cg.size()) + " values", "[x, y, z]");
     d.mass_properties.cg_b_m = Eigen::Vector3d(cg[0], cg[1], cg[2]);
     d.mass_properties.inertia_cg_kgm2 = inertia_tensor(
-        mp.number("ixx_kgm2"), mp.number("iyy_kgm2"), mp.number("izz_kgm2"),
+        mp.number_in("ixx_kgm2", 0.0, kMaxInertiaKgm2),
+        mp.number_in("iyy_kgm2", 0.0, kMaxInertiaKgm2),
+        mp.number_in("izz_kgm2", 0.0, kMaxInertiaKgm2),
         mp.number("ixy_kgm2", 0.0), mp.number("ixz_kgm2", 0.0), mp.number("iyz_kgm2", 0.0));
     if (relative_min_eigenvalue(d.mass_properties.inertia_cg_kgm2) < -1e-12)
       mp.fail("ixx_kgm2", "", "an inertia tensor that is positive semi-definite");

@@ -8,6 +8,7 @@
 #include <set>
 #include <span>
 #include <sstream>
+#include <string_view>
 
 #include "common/csv.hpp"
 #include "common/error.hpp"
@@ -28,6 +29,27 @@ double table_value(std::span<const double> j, std::span<const double> y, double 
   Segment s = locate(j, advance_ratio);
   if (s.weight < 0.0) s.weight = 0.0;
   return std::max(interpolate(y, s), limit);
+}
+
+// Ranges of propulsion.yaml: room for any propeller aircraft, from a hand-launched drone to a
+// turboprop, while a unit slip (rpm for rev/s, mm for m) is refused.
+constexpr double kMaxCoefficient = 1.0;    // |C_T|, |C_P| of the windmilling limits
+constexpr double kMaxTimeConstantS = 100.0;
+constexpr double kMaxSpeedRps = 1000.0;    // 60000 rpm
+constexpr double kMaxDiameterM = 20.0;
+constexpr std::size_t kMaxPropellers = 100;
+
+// A required number in (lo, hi]; `lo_text` names the lower bound for the message.
+double above_at_most(const YamlMap& m, const std::string& key, double lo, double hi,
+                     const std::string& lo_text) {
+  const double v = m.number(key);
+  if (!(v > lo && v <= hi)) {
+    std::ostringstream e;
+    e << "a number in (" << lo_text << ", " << hi << "] (> " << lo_text << " and at most " << hi
+      << ")";
+    m.fail(key, m.text(key), e.str());
+  }
+  return v;
 }
 
 Eigen::Vector3d vector3(const YamlMap& map, const std::string& key) {
@@ -91,8 +113,11 @@ double PropellerTable::cp(double advance_ratio) const noexcept {
 PropellerTable load_propeller_table(const std::string& csv_path, double windmill_thrust_coefficient,
                                     double windmill_power_coefficient) {
   const CsvTable csv = read_csv(csv_path);
+  csv.allow_only(csv_path, {"advance_ratio", "thrust_coefficient", "power_coefficient"});
+  // J = V / (n D) of a propeller table stays below a few units; C_T and C_P below one.
   const auto column = [&](const char* name) {
-    const Eigen::VectorXd c = csv.col(name, csv_path);
+    const bool j = std::string_view(name) == "advance_ratio";
+    const Eigen::VectorXd c = csv.col_in(name, csv_path, j ? 0.0 : -1.0, j ? 10.0 : 1.0);
     return std::vector<double>(c.data(), c.data() + c.size());
   };
   return {column("advance_ratio"),     column("thrust_coefficient"), column("power_coefficient"),
@@ -102,8 +127,10 @@ PropellerTable load_propeller_table(const std::string& csv_path, double windmill
 PropulsionParams load_propulsion(const YamlMap& root) {
   root.allow_only({"propeller_table", "windmill_thrust_coefficient", "windmill_power_coefficient",
                    "motor", "propellers"});
-  const double ct_windmill = root.number("windmill_thrust_coefficient");
-  const double cp_windmill = root.number("windmill_power_coefficient");
+  const double ct_windmill =
+      root.number_in("windmill_thrust_coefficient", -kMaxCoefficient, kMaxCoefficient);
+  const double cp_windmill =
+      root.number_in("windmill_power_coefficient", -kMaxCoefficient, kMaxCoefficient);
   const std::string csv_path = root.file_path("propeller_table");
   PropellerTable table = [&] {
     try {
@@ -121,16 +148,18 @@ PropulsionParams load_propulsion(const YamlMap& root) {
   const YamlMap motor_map = root.map("motor");
   motor_map.allow_only({"time_constant_s", "speed_min_rps", "speed_max_rps"});
   MotorParams motor;
-  motor.time_constant_s = motor_map.positive("time_constant_s");
-  motor.speed_min_rps = motor_map.number_in("speed_min_rps", 0.0, 1e4);
-  motor.speed_max_rps = motor_map.number("speed_max_rps");
-  if (!(motor.speed_max_rps > motor.speed_min_rps)) {
-    motor_map.fail("speed_max_rps", number_text(motor.speed_max_rps),
-                   "a speed above speed_min_rps = " + number_text(motor.speed_min_rps));
-  }
+  motor.time_constant_s =
+      above_at_most(motor_map, "time_constant_s", 0.0, kMaxTimeConstantS, "0");
+  motor.speed_min_rps = motor_map.number_in("speed_min_rps", 0.0, kMaxSpeedRps);
+  motor.speed_max_rps =
+      above_at_most(motor_map, "speed_max_rps", motor.speed_min_rps, kMaxSpeedRps,
+                    "speed_min_rps = " + number_text(motor.speed_min_rps));
 
   const YamlList list = root.list("propellers");
-  if (list.size() == 0) root.fail("propellers", "<empty list>", "at least one propeller");
+  if (list.size() == 0 || list.size() > kMaxPropellers)
+    root.fail("propellers",
+              list.size() == 0 ? "<empty list>" : std::to_string(list.size()) + " propellers",
+              "1 to " + std::to_string(kMaxPropellers) + " propellers");
   std::vector<Propeller> propellers;
   std::set<std::string> names;
   for (std::size_t i = 0; i < list.size(); ++i) {
@@ -144,7 +173,7 @@ PropulsionParams load_propulsion(const YamlMap& root) {
     const Eigen::Vector3d axis = vector3(p, "thrust_axis_b");
     if (!(axis.norm() > 1e-9)) p.fail("thrust_axis_b", "[0, 0, 0]", "a non-zero vector");
     prop.thrust_axis_b = axis.normalized();
-    prop.diameter_m = p.positive("diameter_m");
+    prop.diameter_m = above_at_most(p, "diameter_m", 0.0, kMaxDiameterM, "0");
     prop.spin_direction = p.choice("spin", {"cw", "ccw"}) == "cw"
                               ? SpinDirection::kClockwise
                               : SpinDirection::kCounterClockwise;

@@ -10,6 +10,12 @@ namespace hale::models {
 namespace {
 
 constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+// Ranges of the channel keys, in the file's units (deg, deg/s, m, m/s): far beyond any sensor of
+// an aircraft, so that only a typo (a unit slip, a lost minus, an extra digit) is refused.
+constexpr double kMaxDelayS = 1.0;
+constexpr double kMaxFilterFrequencyRadps = 1e4;
+constexpr double kMaxNoiseDensity = 1e3;  // <u>/sqrt(Hz)
+constexpr double kMaxBias = 1e3;          // |bias| in <u>
 
 struct ChannelInfo {
   std::string_view name;
@@ -35,11 +41,12 @@ SensorParams load_channel(const YamlMap& map, const ChannelInfo& info) {
   map.allow_only(
       {"delay_s", "filter_natural_frequency_radps", "filter_damping", noise_key, bias_key});
   SensorParams p;
-  p.delay_s = map.number_in("delay_s", 0.0, 1.0);
-  p.filter_natural_frequency_radps = map.number_in("filter_natural_frequency_radps", 0.0, 1e5);
+  p.delay_s = map.number_in("delay_s", 0.0, kMaxDelayS);
+  p.filter_natural_frequency_radps =
+      map.number_in("filter_natural_frequency_radps", 0.0, kMaxFilterFrequencyRadps);
   p.filter_damping = map.number_in("filter_damping", 0.05, 5.0, 0.7);
-  p.noise_density = map.number_in(noise_key, 0.0, 1e6) * info.file_to_si;
-  p.bias = map.number(bias_key, 0.0) * info.file_to_si;
+  p.noise_density = map.number_in(noise_key, 0.0, kMaxNoiseDensity) * info.file_to_si;
+  p.bias = map.number_in(bias_key, -kMaxBias, kMaxBias, 0.0) * info.file_to_si;
   return p;
 }
 

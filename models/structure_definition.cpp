@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <string>
 
 #include "common/error.hpp"
 #include "models/beam_fe.hpp"
@@ -22,6 +23,29 @@ std::string num(double v) {
 // EA/EI ratio of a thin-walled tube of 4.5 cm radius, so axial modes lie far above bending ones.
 constexpr double kDefaultAxialPerBending_m2 = 1000.0;
 
+// Ranges of structure.yaml, wide enough for any flexible wing: the shipped 27 m HALE wing has
+// EI_flap 1.2e4-1.8e5 N m^2 and 1.4-2.5 kg/m, the Goland wing 9.8e6 N m^2 and 36 kg/m, a transport
+// wing root 1e10-1e11 N m^2 and a few t/m.
+constexpr double kMaxStiffness = 1e12;          // EI, GJ in N m^2, EA in N
+constexpr double kMaxMassPerLengthKgpm = 1e5;
+constexpr double kMaxTorsionalInertiaKgm2pm = 1e6;
+constexpr double kMaxCgOffsetM = 10.0;          // |offset|: a fraction of a chord
+constexpr double kMaxMassKg = 1e6;
+constexpr double kMaxInertiaKgm2 = 1e10;
+constexpr int kMaxModes = 1000;
+
+// A number in (0, hi]; the message names the range.
+double positive_at_most(const YamlMap& s, const std::string& key, double hi) {
+  const double v = s.number(key);
+  if (!(v > 0.0 && v <= hi))
+    s.fail(key, s.text(key), "a number in (0, " + num(hi) + "] (> 0 and at most " + num(hi) + ")");
+  return v;
+}
+
+double positive_at_most(const YamlMap& s, const std::string& key, double hi, double fallback) {
+  return s.has(key) ? positive_at_most(s, key, hi) : fallback;
+}
+
 BeamStation read_station(const YamlMap& s) {
   s.allow_only({"y_m", "elastic_axis_x_m", "elastic_axis_z_m", "ei_flap_nm2", "ei_lag_nm2",
                 "gj_nm2", "ea_n", "mass_per_length_kgpm", "torsional_inertia_kgm2pm",
@@ -30,14 +54,15 @@ BeamStation read_station(const YamlMap& s) {
   st.y_m = s.number("y_m");
   st.elastic_axis_x_m = s.number("elastic_axis_x_m", 0.0);
   st.elastic_axis_z_m = s.number("elastic_axis_z_m", 0.0);
-  st.ei_flap_nm2 = s.positive("ei_flap_nm2");
-  st.ei_lag_nm2 = s.positive("ei_lag_nm2");
-  st.gj_nm2 = s.positive("gj_nm2");
-  st.ea_n =
-      s.positive("ea_n", kDefaultAxialPerBending_m2 * std::max(st.ei_flap_nm2, st.ei_lag_nm2));
-  st.mass_per_length_kgpm = s.positive("mass_per_length_kgpm");
-  st.torsional_inertia_kgm2pm = s.positive("torsional_inertia_kgm2pm");
-  st.cg_offset_m = s.number("cg_offset_m", 0.0);
+  st.ei_flap_nm2 = positive_at_most(s, "ei_flap_nm2", kMaxStiffness);
+  st.ei_lag_nm2 = positive_at_most(s, "ei_lag_nm2", kMaxStiffness);
+  st.gj_nm2 = positive_at_most(s, "gj_nm2", kMaxStiffness);
+  st.ea_n = positive_at_most(s, "ea_n", kMaxStiffness,
+                             kDefaultAxialPerBending_m2 * std::max(st.ei_flap_nm2, st.ei_lag_nm2));
+  st.mass_per_length_kgpm = positive_at_most(s, "mass_per_length_kgpm", kMaxMassPerLengthKgpm);
+  st.torsional_inertia_kgm2pm =
+      positive_at_most(s, "torsional_inertia_kgm2pm", kMaxTorsionalInertiaKgm2pm);
+  st.cg_offset_m = s.number_in("cg_offset_m", -kMaxCgOffsetM, kMaxCgOffsetM, 0.0);
   const double offset_inertia = st.mass_per_length_kgpm * st.cg_offset_m * st.cg_offset_m;
   if (st.torsional_inertia_kgm2pm < offset_inertia)
     s.fail("torsional_inertia_kgm2pm", num(st.torsional_inertia_kgm2pm),
@@ -51,13 +76,13 @@ LumpedMass read_lumped_mass(const YamlMap& s, double y_lo, double y_hi) {
                 "attach_y_m"});
   LumpedMass m;
   m.name = s.text("name");
-  m.mass_kg = s.positive("mass_kg");
+  m.mass_kg = positive_at_most(s, "mass_kg", kMaxMassKg);
   const auto p = s.numbers("position_b_m");
   if (p.size() != 3) s.fail("position_b_m", std::to_string(p.size()) + " values", "[x, y, z]");
   m.position_b_m = Eigen::Vector3d(p[0], p[1], p[2]);
-  const double ixx = s.number_in("ixx_kgm2", 0.0, 1e12, 0.0);
-  const double iyy = s.number_in("iyy_kgm2", 0.0, 1e12, 0.0);
-  const double izz = s.number_in("izz_kgm2", 0.0, 1e12, 0.0);
+  const double ixx = s.number_in("ixx_kgm2", 0.0, kMaxInertiaKgm2, 0.0);
+  const double iyy = s.number_in("iyy_kgm2", 0.0, kMaxInertiaKgm2, 0.0);
+  const double izz = s.number_in("izz_kgm2", 0.0, kMaxInertiaKgm2, 0.0);
   const double ixz = s.number("ixz_kgm2", 0.0);
   m.inertia_cg_kgm2 << ixx, 0.0, -ixz, 0.0, iyy, 0.0, -ixz, 0.0, izz;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m.inertia_cg_kgm2,
@@ -110,7 +135,9 @@ BeamStructure read_beam(const YamlMap& root) {
   const YamlMap modes = root.map("modes");
   modes.allow_only({"count", "damping_ratio"});
   b.mode_count = modes.integer("count");
-  if (b.mode_count < 1) modes.fail("count", std::to_string(b.mode_count), "an integer >= 1");
+  if (b.mode_count < 1 || b.mode_count > kMaxModes)
+    modes.fail("count", std::to_string(b.mode_count),
+               "an integer in [1, " + std::to_string(kMaxModes) + "]");
   if (modes.node()["damping_ratio"].IsSequence()) {
     b.damping_ratios = modes.numbers("damping_ratio");
     if (static_cast<int>(b.damping_ratios.size()) != b.mode_count)
@@ -121,8 +148,10 @@ BeamStructure read_beam(const YamlMap& root) {
         modes.fail("damping_ratio." + std::to_string(i), num(b.damping_ratios[i]),
                    "a ratio in [0, 1)");
   } else {
-    b.damping_ratios.assign(static_cast<std::size_t>(b.mode_count),
-                            modes.number_in("damping_ratio", 0.0, 0.999999));
+    const double zeta = modes.number("damping_ratio");
+    if (!(zeta >= 0.0 && zeta < 1.0))
+      modes.fail("damping_ratio", modes.text("damping_ratio"), "a ratio in [0, 1)");
+    b.damping_ratios.assign(static_cast<std::size_t>(b.mode_count), zeta);
   }
   return b;
 }

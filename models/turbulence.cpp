@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <sstream>
 #include <string>
 
 #include "common/error.hpp"
@@ -68,6 +69,25 @@ double lateral_psd(double sigma, double length, double v, double omega) {
          ((1.0 + x2) * (1.0 + x2));
 }
 
+// Ranges of the settings: any takeoff, climb or cruise study lies well inside them.
+constexpr double kMaxAirspeedMps = 1000.0;
+constexpr double kMaxTimeS = 1e4;
+constexpr double kMaxSamplePeriodS = 10.0;
+constexpr double kMaxAltitudeM = 30000.0;
+constexpr double kMaxWindMps = 100.0;
+constexpr double kMaxScaleLengthM = 1e4;  // MIL-F-8785C: 533 m above 2000 ft
+
+// A required number in (0, hi]; the message names the range.
+double positive_at_most(const YamlMap& m, const std::string& key, double hi) {
+  const double v = m.number(key);
+  if (!(v > 0.0 && v <= hi)) {
+    std::ostringstream e;
+    e << "a number in (0, " << hi << "] (> 0 and at most " << hi << ")";
+    m.fail(key, m.text(key), e.str());
+  }
+  return v;
+}
+
 void require(bool ok, const std::string& what) {
   if (!ok) throw InputError("turbulence: " + what);
 }
@@ -106,10 +126,10 @@ TurbulenceSettings load_turbulence(const YamlMap& map, double heading_rad) {
                   "wind_speed_20ft_mps", "sigma_u_mps", "sigma_v_mps", "sigma_w_mps", "length_u_m",
                   "length_v_m", "length_w_m"});
   TurbulenceSettings s;
-  s.airspeed_mps = map.positive("airspeed_mps");
-  s.start_time_s = map.number("start_s");
-  s.duration_s = map.positive("duration_s");
-  s.sample_period_s = map.positive("sample_period_s");
+  s.airspeed_mps = positive_at_most(map, "airspeed_mps", kMaxAirspeedMps);
+  s.start_time_s = map.number_in("start_s", 0.0, kMaxTimeS);
+  s.duration_s = positive_at_most(map, "duration_s", kMaxTimeS);
+  s.sample_period_s = positive_at_most(map, "sample_period_s", kMaxSamplePeriodS);
   if (s.duration_s / s.sample_period_s > 1e8) {
     map.fail("sample_period_s", std::to_string(s.sample_period_s),
              "a period giving at most 1e8 samples over duration_s");
@@ -118,12 +138,13 @@ TurbulenceSettings load_turbulence(const YamlMap& map, double heading_rad) {
   const bool low_altitude = map.has("altitude_m") || map.has("wind_speed_20ft_mps");
   DrydenParams& p = s.intensity;
   if (low_altitude) {
-    p = dryden_low_altitude(map.number_in("altitude_m", 0.0, 1e5),
-                            map.number_in("wind_speed_20ft_mps", 0.0, 100.0));
+    p = dryden_low_altitude(map.number_in("altitude_m", 0.0, kMaxAltitudeM),
+                            map.number_in("wind_speed_20ft_mps", 0.0, kMaxWindMps));
   }
   const auto value = [&](const char* key, double& field, bool length) {
     if (!low_altitude || map.has(key))
-      field = length ? map.positive(key) : map.number_in(key, 0.0, 100.0);
+      field = length ? positive_at_most(map, key, kMaxScaleLengthM)
+                     : map.number_in(key, 0.0, kMaxWindMps);
   };
   value("sigma_u_mps", p.sigma_u_mps, false);
   value("sigma_v_mps", p.sigma_v_mps, false);

@@ -60,11 +60,13 @@ WindSeries load_wind_series(const std::string& csv_path) {
     throw InputError(csv_path, "wind_north_mps", "<missing column>",
                      "at least one of wind_north_mps, wind_east_mps, wind_down_mps");
   }
-  const Eigen::VectorXd t = csv.col("time_s", csv_path);
+  const Eigen::VectorXd t = csv.col_in("time_s", csv_path, -1e6, 1e6);
   std::vector<Eigen::Vector3d> wind(static_cast<std::size_t>(t.size()), Eigen::Vector3d::Zero());
   for (int k = 0; k < 3; ++k) {
     if (!csv.has(kWindColumns[static_cast<std::size_t>(k)])) continue;
-    const Eigen::VectorXd c = csv.col(kWindColumns[static_cast<std::size_t>(k)], csv_path);
+    // Beyond 100 m/s no takeoff, and no atmospheric wind, is meant.
+    const Eigen::VectorXd c =
+        csv.col_in(kWindColumns[static_cast<std::size_t>(k)], csv_path, -100.0, 100.0);
     for (Eigen::Index i = 0; i < c.size(); ++i) wind[static_cast<std::size_t>(i)](k) = c(i);
   }
   return {std::vector<double>(t.data(), t.data() + t.size()), wind, csv_path};

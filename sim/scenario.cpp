@@ -1,9 +1,12 @@
 #include "sim/scenario.hpp"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <sstream>
 
 #include "common/error.hpp"
+#include "sim/trim.hpp"
 
 namespace hale::sim {
 namespace {
@@ -49,9 +52,9 @@ Scenario read_settings(const std::string& path, YAML::Node root) {
   s.file = path;
   const YamlMap init = top.map("initial");
   init.allow_only({"veas_mps", "altitude_m", "gamma_deg", "on_trailer"});
-  s.veas_mps = init.number_in("veas_mps", 1.0, 100.0);
-  s.altitude_m = init.number_in("altitude_m", 0.0, 30000.0);
-  s.gamma_rad = init.number_in("gamma_deg", -30.0, 30.0, 0.0) * kDeg;
+  s.veas_mps = init.number_in("veas_mps", kMinVeasMps, kMaxVeasMps);
+  s.altitude_m = init.number_in("altitude_m", kMinAltitudeM, kMaxAltitudeM);
+  s.gamma_rad = init.number_in("gamma_deg", -kMaxAbsGammaDeg, kMaxAbsGammaDeg, 0.0) * kDeg;
   s.on_trailer = init.flag("on_trailer", false);
 
   const YamlMap tl = top.map("timeline");
@@ -77,22 +80,33 @@ Scenario read_settings(const std::string& path, YAML::Node root) {
     const std::string m = top.choice("mode", {"manual", "augmented", "flight_path", "managed"});
     s.mode = fcs::parse_mode(m, path, "mode");
   }
-  s.veas_ref_mps = top.number_in("veas_ref_mps", 1.0, 100.0, s.veas_mps);
+  s.veas_ref_mps = top.number_in("veas_ref_mps", kMinVeasMps, kMaxVeasMps, s.veas_mps);
   if (top.has("climb_rate_ref_mps")) s.climb_rate_ref_mps = top.number_in("climb_rate_ref_mps", -20.0, 20.0);
   read_wind(top, s);
   if (top.has("sensors")) {
     const YamlMap m = top.map("sensors");
     m.allow_only({"noise", "seed", "run_index"});
     s.sensor_noise = m.flag("noise", true);
-    s.seed = static_cast<std::uint64_t>(m.integer("seed", 1));
-    s.run_index = static_cast<std::uint64_t>(m.integer("run_index", 0));
+    // Any int >= 0: a negative one would wrap around in the unsigned stream derivation.
+    const auto seed_or_index = [&](const char* key, int fallback) {
+      const int v = m.integer(key, fallback);
+      if (v < 0)
+        m.fail(key, std::to_string(v),
+               "an integer in [0, " + std::to_string(std::numeric_limits<int>::max()) + "]");
+      return static_cast<std::uint64_t>(v);
+    };
+    s.seed = seed_or_index("seed", 1);
+    s.run_index = seed_or_index("run_index", 0);
   }
   read_solver(top, s);
   if (top.has("output")) {
     const YamlMap m = top.map("output");
     m.allow_only({"decimation", "sample_period_s"});
+    constexpr int kMaxDecimation = 100000;
     s.output_decimation = m.integer("decimation", 1);
-    if (s.output_decimation < 1) m.fail("decimation", std::to_string(s.output_decimation), "an integer >= 1");
+    if (s.output_decimation < 1 || s.output_decimation > kMaxDecimation)
+      m.fail("decimation", std::to_string(s.output_decimation),
+             "an integer in [1, " + std::to_string(kMaxDecimation) + "]");
     s.sample_period_s = m.number_in("sample_period_s", 1e-4, 1.0, s.sample_period_s);
   }
   if (top.has("envelope")) {
@@ -115,6 +129,34 @@ std::string referenced(const std::string& path, const YAML::Node& root, const ch
   const YamlMap top(root, path);
   return top.file_path(key);
 }
+// The laws protect their integrators against the surface envelope they are given; an envelope
+// wider than the servo's lets an integrator wind up against a stop the laws do not know of.
+void check_envelope_within_actuators(const fcs::ControlLaws& laws, const models::Aircraft& ac) {
+  constexpr double kSlackRad = 1e-9;
+  const struct {
+    const char* name;
+    const fcs::CommandLimits& limits;
+    models::Control surface;
+  } surfaces[] = {{"elevator", laws.elevator, models::Control::kElevator},
+                  {"aileron", laws.aileron, models::Control::kAileron},
+                  {"rudder", laws.rudder, models::Control::kRudder}};
+  for (const auto& s : surfaces) {
+    const auto& servo = ac.actuators[static_cast<std::size_t>(s.surface)];
+    const auto check = [&](const char* key, double law, double servo_value, bool law_below) {
+      if (law_below ? law <= servo_value + kSlackRad : law >= servo_value - kSlackRad) return;
+      std::ostringstream got, expected;
+      got << law / kDeg;
+      expected << (law_below ? "at most " : "at least ") << servo_value / kDeg
+               << " (the aircraft's actuator data; the laws' envelope must lie within the servo's)";
+      throw InputError(laws.file, std::string("surfaces.") + s.name + "." + key, got.str(),
+                       expected.str());
+    };
+    check("min_deg", s.limits.min, servo.min_rad, false);
+    check("max_deg", s.limits.max, servo.max_rad, true);
+    check("rate_max_degps", s.limits.rate_max_per_s, servo.rate_limit_radps, true);
+  }
+}
+
 }  // namespace
 
 Scenario load_scenario_with(const std::string& path, const Overrides& scenario_overrides,
@@ -126,6 +168,7 @@ Scenario load_scenario_with(const std::string& path, const Overrides& scenario_o
   s.aircraft = std::move(aircraft);
   s.laws = std::move(laws);
   if (s.laws) s.sample_period_s = s.laws->sample_period_s;
+  if (s.laws && s.aircraft) check_envelope_within_actuators(*s.laws, *s.aircraft);
   if (s.elevator_disk && !s.laws)
     throw InputError(path, "elevator_disk", "<map>",
                      "flight-control laws (with fcs: none there is no elevator command to perturb)");

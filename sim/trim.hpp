@@ -12,6 +12,14 @@
 
 namespace hale::sim {
 
+// The flight conditions the simulator accepts (a scenario's `initial`, `hale trim`): the take-off
+// and climb envelope of the aircraft this toolkit models, inside the atmosphere model's range.
+inline constexpr double kMinVeasMps = 1.0;
+inline constexpr double kMaxVeasMps = 100.0;
+inline constexpr double kMinAltitudeM = 0.0;
+inline constexpr double kMaxAltitudeM = 30000.0;
+inline constexpr double kMaxAbsGammaDeg = 30.0;
+
 struct TrimTarget {
   double veas_mps = 10.0;
   double altitude_m = 0.0;

@@ -70,4 +70,3 @@ uncertainty:
 
 loads:
   stations_y_m: [0.0, 3.5, 7.0, 10.5]   # right-wing cuts for bending moment, shear and torsion
-  elastic_axis_chord_fraction: 0.35

@@ -96,6 +96,34 @@ TEST(BadInput, NonMonotonicPolarTable) {
                    {"bad.csv", "alpha_deg", "increasing"});
 }
 
+// Boost accepts "nan" and "inf" for a number; no option means either, and each has a range.
+TEST(BadInput, NumericOptionsOutsideTheirRangesAreRefused) {
+  const std::string trim = "trim --aircraft data/hale/aircraft.yaml ";
+  const std::string iqc = "iqc --problem data/iqc/example_ltv20.yaml ";
+  const std::pair<std::string, std::string> cases[] = {
+      {trim + "--veas nan", "--veas"},
+      {trim + "--veas 10 --altitude -100", "--altitude"},
+      {trim + "--veas 10 --gamma-deg inf", "--gamma-deg"},
+      {iqc + "--bound inf", "--bound"},
+      {iqc + "--sweep-bound nan:1:2", "--sweep-bound"},
+      {iqc + "--sweep-bound 0:inf:1", "--sweep-bound"},
+      {iqc + "--sweep-bound 0:1e-12:1", "at most 1000 points"},
+      {"mc --campaign data/campaigns/takeoff.yaml --runs 2 --bound inf --out " + temp_dir("b"),
+       "--bound"},
+      {"linearize --scenario data/scenarios/takeoff.yaml --grid-s 1e-9 --out " + temp_dir("g"),
+       "--grid-s"},
+      {"margins --scenario data/scenarios/takeoff.yaml --extra-delay-s 50", "--extra-delay-s"},
+      {"margins --scenario data/scenarios/takeoff.yaml --at 1e6", "--at"},
+      {"worst-case --problem data/iqc/example_ltv20.yaml --bound -0.5 --out " + temp_dir("w"),
+       "--bound"},
+  };
+  for (const auto& [args, option] : cases) {
+    const CliResult r = run_hale(args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find(option), std::string::npos) << args << "\n" << r.output;
+  }
+}
+
 TEST(BadInput, UnknownVerbAndMissingOption) {
   EXPECT_EQ(run_hale("fly").exit_code, 2);
   const CliResult r = run_hale("sim --out /tmp/x");

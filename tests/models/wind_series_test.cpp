@@ -42,7 +42,7 @@ TEST_F(WindSeriesFile, MissingColumnsAreZeroAndValuesInterpolateLinearly) {
 TEST_F(WindSeriesFile, WrittenSeriesReadsBackBitIdentically) {
   const std::vector<double> t = {0.0, 0.1, 0.30000000000000004, 1.0 / 3.0};
   const std::vector<Eigen::Vector3d> v = {
-      {1.0 / 7.0, -2.0, 0.0}, {3e-17, 0.5, -1.0 / 3.0}, {0.0, 0.0, 1.0}, {2.0, 1e5, -0.25}};
+      {1.0 / 7.0, -2.0, 0.0}, {3e-17, 0.5, -1.0 / 3.0}, {0.0, 0.0, 1.0}, {2.0, 99.0 / 7.0, -0.25}};
   const WindSeries w(t, v, "memory");
   const std::string path = (dir_ / "out.csv").string();
   write_wind_series(path, w);
