@@ -8,7 +8,10 @@ namespace hale::sim {
 namespace {
 constexpr const char* kNormExpectation =
     "a number in (-1, 1): a disk perturbation needs ||Delta|| = |value| < 1";
-constexpr const char* kPoleExpectation = "a number > 0: a stable Delta needs pole_radps > 0";
+// Above the FCS sample rate's order a pole is a static gain in effect; 1e4 rad/s bounds it.
+constexpr double kMaxPoleRadps = 1e4;
+constexpr const char* kPoleExpectation =
+    "a number in (0, 10000]: a stable Delta needs pole_radps > 0";
 
 std::string number_text(double v) {
   std::ostringstream s;
@@ -64,7 +67,7 @@ ElevatorDisk load_elevator_disk(const YamlMap& m) {
   if (!(std::abs(disk.value) < 1.0)) m.fail("value", m.text("value"), kNormExpectation);
   if (all_pass) {
     disk.pole_radps = m.number("pole_radps");
-    if (!(disk.pole_radps > 0.0)) m.fail("pole_radps", m.text("pole_radps"), kPoleExpectation);
+    if (!(disk.pole_radps > 0.0 && disk.pole_radps <= kMaxPoleRadps)) m.fail("pole_radps", m.text("pole_radps"), kPoleExpectation);
   }
   return disk;
 }

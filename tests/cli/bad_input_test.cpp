@@ -124,6 +124,16 @@ TEST(BadInput, NumericOptionsOutsideTheirRangesAreRefused) {
   }
 }
 
+// The laws protect their integrators against their own envelope: wider than the servo's, an
+// integrator would wind up against a stop the laws do not know of.
+TEST(BadInput, AnFcsEnvelopeWiderThanTheActuatorIsRefused) {
+  expect_bad_input("sim --scenario data/scenarios/takeoff.yaml --set fcs.surfaces.elevator.max_deg=30",
+                   {"fcs.yaml", "surfaces.elevator.max_deg", "'30'", "actuator"});
+  expect_bad_input(
+      "sim --scenario data/scenarios/takeoff.yaml --set fcs.surfaces.rudder.rate_max_degps=61",
+      {"surfaces.rudder.rate_max_degps", "at most 60"});
+}
+
 TEST(BadInput, UnknownVerbAndMissingOption) {
   EXPECT_EQ(run_hale("fly").exit_code, 2);
   const CliResult r = run_hale("sim --out /tmp/x");
