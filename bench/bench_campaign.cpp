@@ -11,6 +11,7 @@
 
 #include "cli/takeoff_binding.hpp"
 #include "montecarlo/campaign.hpp"
+#include "montecarlo/command.hpp"
 #include "montecarlo/engine.hpp"
 
 namespace {
@@ -25,7 +26,7 @@ void BM_TakeoffCampaign(benchmark::State& state) {
   const std::string file = std::string(HALE_SOURCE_DIR) + "/data/campaigns/takeoff.yaml";
   const hale::mc::CampaignBinding binding = hale::cli::bind_takeoff(hale::mc::scenario_file_of(file));
   hale::mc::Campaign campaign = hale::mc::load_campaign(file, binding.nominal);
-  campaign.data_identity = binding.data_identity;
+  hale::mc::record_data_files(campaign, binding);  // the fingerprint of `hale mc`
   campaign.runs = state.range(0);
   const auto dir = std::filesystem::temp_directory_path() / "hale_bench_campaign";
   hale::mc::EngineOptions options;

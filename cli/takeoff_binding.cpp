@@ -92,6 +92,11 @@ hale::mc::CampaignBinding bind_takeoff(const std::string& scenario_file) {
   // uncertainty factors (the default campaign): the modes are computed once.
   auto scenarios = std::make_shared<hale::sim::ScenarioCache>(scenario_file);
   b.run = [scenarios](const mc::RunCase& c) { return run_one(*scenarios, c); };
+  // Every file a run reads, read afresh (not through the cache, where a file loaded once is not
+  // read again), for the campaign's fingerprint (mc::record_data_files).
+  b.load_data = [scenario_file](const mc::RunCase& c) {
+    (void)hale::sim::load_scenario(scenario_file, c.overrides);
+  };
   return b;
 }
 

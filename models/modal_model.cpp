@@ -293,7 +293,11 @@ ModalModel read_modal_import(const YamlMap& modal) {
     if (!list.IsSequence() || static_cast<Eigen::Index>(list.size()) != n)
       modal.fail("labels", list.IsSequence() ? std::to_string(list.size()) + " labels" : "",
                  "a list of " + std::to_string(n) + " labels");
-    for (const auto& l : list) d.labels.push_back(l.as<std::string>());
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      if (!list[i].IsScalar())
+        modal.fail("labels." + std::to_string(i), "<list or map>", "a label (a word)");
+      d.labels.push_back(list[i].Scalar());
+    }
   } else {
     for (Eigen::Index i = 0; i < n; ++i) d.labels.push_back("mode " + std::to_string(i + 1));
   }

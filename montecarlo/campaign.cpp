@@ -1,7 +1,9 @@
 #include "montecarlo/campaign.hpp"
 
+#include <algorithm>
 #include <charconv>
-#include <cstdio>
+#include <filesystem>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -9,6 +11,7 @@
 
 namespace hale::mc {
 namespace {
+namespace fs = std::filesystem;
 
 std::string node_text(const YAML::Node& n) {
   if (n.IsScalar()) return n.Scalar();
@@ -123,14 +126,90 @@ std::string fingerprint(const Campaign& c) {
     for (const double v : d.values) append_number(canon, v);
     for (const double v : d.weights) append_number(canon, v);
   }
-  std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a 64
-  for (const unsigned char ch : canon) {
-    h ^= ch;
-    h *= 0x100000001b3ULL;
+  for (const auto& f : c.data_files) canon += "file:" + f.path + "=" + f.digest + ";";
+  return content_digest(canon);  // FNV-1a 64
+}
+
+std::string campaign_folder(const Campaign& c) {
+  const fs::path folder = fs::path(c.file).parent_path();
+  return folder.empty() ? std::string(".") : folder.string();
+}
+
+std::vector<InputFileRead> relative_data_files(const std::vector<InputFileRead>& reads,
+                                               const std::string& base_dir) {
+  std::error_code ec;
+  fs::path base = fs::weakly_canonical(fs::absolute(base_dir.empty() ? "." : base_dir), ec);
+  if (ec) base = fs::absolute(base_dir.empty() ? "." : base_dir).lexically_normal();
+  std::vector<InputFileRead> out;
+  out.reserve(reads.size());
+  for (const auto& r : reads) {
+    const fs::path path(r.path);
+    const fs::path relative = path.is_absolute() ? path.lexically_relative(base) : path;
+    out.push_back({relative.empty() ? path.string() : relative.generic_string(), r.digest});
   }
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
-  return hex;
+  const auto order = [](const InputFileRead& a, const InputFileRead& b) {
+    return a.path != b.path ? a.path < b.path : a.digest < b.digest;
+  };
+  std::sort(out.begin(), out.end(), order);
+  out.erase(std::unique(out.begin(), out.end(),
+                        [](const InputFileRead& a, const InputFileRead& b) {
+                          return a.path == b.path && a.digest == b.digest;
+                        }),
+            out.end());
+  return out;
+}
+
+std::vector<std::string> data_file_changes(const std::vector<InputFileRead>& before,
+                                           const std::vector<InputFileRead>& now,
+                                           const std::string& base_dir, const std::string& what) {
+  // A path read twice with different bytes (changed while being read) keeps every digest.
+  std::map<std::string, std::vector<std::string>> old_digests, new_digests;
+  for (const auto& f : before) old_digests[f.path].push_back(f.digest);
+  for (const auto& f : now) new_digests[f.path].push_back(f.digest);
+  const auto shown = [&base_dir](const std::string& path) {
+    const fs::path p(path);
+    return (p.is_absolute() ? p : (fs::path(base_dir) / p)).lexically_normal().string();
+  };
+  const auto join = [](const std::vector<std::string>& digests) {
+    std::string out;
+    for (const auto& d : digests) out += (out.empty() ? "" : "/") + d;
+    return out;
+  };
+  std::vector<std::string> out;
+  for (const auto& [path, digests] : new_digests) {
+    const auto it = old_digests.find(path);
+    if (it == old_digests.end()) {
+      out.push_back(shown(path) + " is read now but was not when " + what + " was started");
+    } else if (it->second != digests) {
+      out.push_back(shown(path) + " changed since " + what + " was started (digest " +
+                    join(it->second) + ", now " + join(digests) + ")");
+    }
+  }
+  for (const auto& [path, digests] : old_digests)
+    if (new_digests.find(path) == new_digests.end())
+      out.push_back(shown(path) + " was read when " + what + " was started but is not now");
+  return out;
+}
+
+nlohmann::ordered_json data_files_json(const std::vector<InputFileRead>& files) {
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const auto& f : files) list.push_back({{"path", f.path}, {"digest", f.digest}});
+  return list;
+}
+
+std::vector<InputFileRead> data_files_from_json(const nlohmann::json& list,
+                                                const std::string& file) {
+  if (!list.is_array())
+    throw InputError(file, "data_files", list.dump().substr(0, 40), "a list of data files");
+  std::vector<InputFileRead> out;
+  for (const auto& f : list) {
+    if (!f.is_object() || !f.contains("path") || !f.contains("digest") || !f["path"].is_string() ||
+        !f["digest"].is_string())
+      throw InputError(file, "data_files", f.dump().substr(0, 40),
+                       "{\"path\": ..., \"digest\": ...}");
+    out.push_back({f["path"].get<std::string>(), f["digest"].get<std::string>()});
+  }
+  return out;
 }
 
 }  // namespace hale::mc

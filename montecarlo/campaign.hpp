@@ -2,10 +2,13 @@
 // A Monte-Carlo campaign as read from its YAML file (format: docs/campaign-format.md): how many
 // runs, the master seed, the data overrides shared by every run, those of the reference (nominal)
 // run, the dispersions, and which channel the deviation statistics are taken of.
+#include <nlohmann/json.hpp>
+
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "common/input_file.hpp"
 #include "common/yaml_access.hpp"
 #include "montecarlo/dispersion.hpp"
 #include "montecarlo/run_interface.hpp"
@@ -31,6 +34,11 @@ struct Campaign {
   std::vector<Dispersion> dispersions;
   DeviationSettings deviation;
   std::string data_identity;  // optional: identifies the data files (part of the fingerprint)
+  // The data files the runs read (every document after the overrides and every table, series
+  // and structure file they name), as relative_data_files() keeps them against the campaign
+  // file's folder: part of the fingerprint, and listed in the journal's header so that a refused
+  // resume names the file that changed. Empty for a binding that does not record them.
+  std::vector<InputFileRead> data_files;
 };
 
 // The scenario file named by a campaign file (resolved), before the data it names are loaded.
@@ -43,8 +51,33 @@ Campaign parse_campaign(const YAML::Node& root, const std::string& file,
                         const NominalLookup& nominal);
 
 // Hash (FNV-1a, hex) of everything that determines the records: seed, overrides, dispersions,
-// deviation channel and data identity; not the number of runs or the statistics settings, so a
-// campaign can be extended or its summary redone without invalidating finished runs.
+// deviation channel, data identity and the data files with their digests; not the number of runs
+// or the statistics settings, so a campaign can be extended or its summary redone without
+// invalidating finished runs.
 std::string fingerprint(const Campaign& campaign);
+
+// The folder the campaign's data file paths are relative to: the campaign file's.
+std::string campaign_folder(const Campaign& campaign);
+
+// Data files as a campaign or a study keeps them (InputRecorder::files() in, the list out): each
+// path relative to `base_dir` (absolute where it has no relative form), sorted by path, each
+// (path, digest) once. Relative paths keep the identity when the whole data tree moves (another
+// checkout, another node's mount point).
+std::vector<InputFileRead> relative_data_files(const std::vector<InputFileRead>& reads,
+                                               const std::string& base_dir);
+
+// What differs between the data files recorded when `what` was started and those read now, one
+// sentence per file, each naming the file (resolved against base_dir): "PATH changed since WHAT
+// was started (digest X, now Y)", "PATH is read now but was not when WHAT was started", "PATH was
+// read when WHAT was started but is not now". Empty when the lists agree.
+std::vector<std::string> data_file_changes(const std::vector<InputFileRead>& before,
+                                           const std::vector<InputFileRead>& now,
+                                           const std::string& base_dir, const std::string& what);
+
+// The list as JSON, [{"path": ..., "digest": ...}, ...], and back (InputError naming `file` for
+// anything else).
+nlohmann::ordered_json data_files_json(const std::vector<InputFileRead>& files);
+std::vector<InputFileRead> data_files_from_json(const nlohmann::json& list,
+                                                const std::string& file);
 
 }  // namespace hale::mc

@@ -7,6 +7,7 @@
 
 #include "common/csv.hpp"
 #include "common/error.hpp"
+#include "common/input_file.hpp"
 #include "montecarlo/engine.hpp"
 #include "montecarlo/interrupt.hpp"
 #include "montecarlo/sampling.hpp"
@@ -67,6 +68,29 @@ void apply_options(Campaign& c, const CampaignOptions& o) {
   }
 }
 
+void record_data_files(Campaign& campaign, const CampaignBinding& binding) {
+  campaign.data_identity = binding.data_identity;
+  campaign.data_files.clear();
+  if (!binding.load_data) return;
+  // The reference case and one dispersed case: the files a run reads can depend on its overrides
+  // (the reference turns the wind off, and with it the wind series).
+  const InputRecorder recorder;
+  binding.load_data(reference_case(campaign));
+  binding.load_data(make_case(campaign, 0, sample_values(campaign, 0)));
+  campaign.data_files = relative_data_files(recorder.files(), campaign_folder(campaign));
+}
+
+Campaign prepare_campaign(const CampaignOptions& o, const BindFunction& bind,
+                          CampaignBinding& binding, bool record_data) {
+  if (o.campaign_file.empty()) throw InputError("--campaign", "", "", "a campaign file");
+  binding = bind(scenario_file_of(o.campaign_file));
+  Campaign campaign = load_campaign(o.campaign_file, binding.nominal);
+  apply_options(campaign, o);
+  campaign.data_identity = binding.data_identity;
+  if (record_data) record_data_files(campaign, binding);
+  return campaign;
+}
+
 namespace {
 
 void print_outcome(const CampaignOutcome& r, const std::string& out_dir, std::ostream& out) {
@@ -90,11 +114,9 @@ void print_outcome(const CampaignOutcome& r, const std::string& out_dir, std::os
 
 int run_campaign_command(const CampaignOptions& o, const BindFunction& bind, std::ostream& out,
                          const CampaignExecution& execution) {
-  if (o.campaign_file.empty()) throw InputError("--campaign", "", "", "a campaign file");
-  const CampaignBinding binding = bind(scenario_file_of(o.campaign_file));
-  Campaign campaign = load_campaign(o.campaign_file, binding.nominal);
-  campaign.data_identity = binding.data_identity;
-  apply_options(campaign, o);
+  // The data files join the fingerprint of the journal: only a campaign that runs needs them.
+  CampaignBinding binding;
+  const Campaign campaign = prepare_campaign(o, bind, binding, !o.dry_run && !o.only);
 
   if ((o.dry_run || o.only) && !execution.primary) return 0;
   if (o.dry_run) {

@@ -12,7 +12,8 @@
 //   }
 //
 // where bind_takeoff(scenario_file) loads the data once and returns the nominal lookup and the
-// RunFunction of one takeoff (see montecarlo/run_interface.hpp).
+// RunFunction of one takeoff (see montecarlo/run_interface.hpp), and a function that loads the
+// data of one case, so that the files the runs read join the campaign's fingerprint.
 #include <boost/program_options.hpp>
 
 #include <cstdint>
@@ -55,8 +56,23 @@ struct CampaignBinding {
   NominalLookup nominal;
   RunFunction run;
   std::string data_identity;  // optional: changes when the data change (joins the fingerprint)
+  // Optional: loads the data of one case as `run` would (every document after the case's
+  // overrides, every file they name) on the calling thread, reading every file afresh (no
+  // cache), so that record_data_files() sees them all.
+  std::function<void(const RunCase&)> load_data = {};
 };
 using BindFunction = std::function<CampaignBinding(const std::string& scenario_file)>;
+
+// The data files the campaign's runs read, with their digests, into campaign.data_files
+// (relative to the campaign file's folder): binding.load_data of the reference case and of run 0
+// under an InputRecorder. Also sets campaign.data_identity from the binding. Without load_data
+// the list stays empty.
+void record_data_files(Campaign& campaign, const CampaignBinding& binding);
+
+// The campaign as run_campaign_command runs it: bound to its scenario, read, the command-line
+// values applied and, with `record_data`, its data files recorded (record_data_files).
+Campaign prepare_campaign(const CampaignOptions& options, const BindFunction& bind,
+                          CampaignBinding& binding, bool record_data);
 
 // How the campaign is executed: run_campaign on this machine, or run_campaign_mpi across ranks.
 struct CampaignExecution {
@@ -66,7 +82,8 @@ struct CampaignExecution {
 };
 
 // Runs the command and returns its exit code: 0 done, 1 the reference run failed, 130
-// interrupted (records on disk, continue with --resume). Bad input throws InputError (exit 2).
+// interrupted (records on disk, continue with --resume). Bad input throws InputError (exit 2),
+// as does --resume of a journal started with other data (the message names the changed files).
 // --dry-run writes out_dir/samples.csv; --only I prints run I's record as JSON on `out`; both
 // happen on the primary process only.
 int run_campaign_command(const CampaignOptions& options, const BindFunction& bind,

@@ -33,7 +33,71 @@ std::vector<fs::path> journals_in(const std::string& dir) {
   return out;
 }
 
+// A journal of another campaign, or of this one with other data: never continued. The message
+// names every data file that changed, so the user knows what to restore.
+[[noreturn]] void refuse_journal(const fs::path& journal, const JournalContents& contents,
+                                 const Campaign& campaign, const std::string& print) {
+  const std::string path = journal.string();
+  if (!contents.data_files.is_null()) {
+    const std::vector<std::string> changes =
+        data_file_changes(data_files_from_json(contents.data_files, path), campaign.data_files,
+                          campaign_folder(campaign), "the journal");
+    if (!changes.empty()) {
+      std::string text;
+      for (const auto& c : changes) text += (text.empty() ? "" : "; ") + c;
+      throw InputError(path + ": " + text +
+                       ": resuming would mix runs of two models (restore the data, or use another "
+                       "--out)");
+    }
+  } else if (!campaign.data_files.empty()) {
+    throw InputError(path, "fingerprint", contents.fingerprint,
+                     "the fingerprint " + print + " of " + campaign.file +
+                         " (the journal lists no data files: it was started by an earlier version, "
+                         "so its runs may be of other data; use another --out)");
+  }
+  throw InputError(path, "fingerprint", contents.fingerprint,
+                   "the fingerprint " + print + " of " + campaign.file +
+                       " (seed, overrides, dispersions or channel changed; use another --out)");
+}
+
+// The records of every journal*.jsonl in options.out_dir (see CampaignRunner); the valid length
+// of this process's own journal in `own_valid_bytes`.
+std::map<std::int64_t, RunRecord> read_journals(const Campaign& campaign,
+                                                const EngineOptions& options,
+                                                std::uint64_t* own_valid_bytes) {
+  std::map<std::int64_t, RunRecord> records;
+  std::error_code ec;
+  if (!fs::is_directory(options.out_dir, ec)) return records;
+  const std::string print = fingerprint(campaign);
+  const fs::path own = fs::path(options.out_dir) / options.journal_name;
+  for (const auto& path : journals_in(options.out_dir)) {
+    if (!options.resume)
+      throw InputError(path.string() +
+                       ": a journal of an earlier campaign exists; pass --resume "
+                       "to continue it, or choose another --out");
+    const JournalContents contents = read_journal(path.string());
+    if (path == own && own_valid_bytes != nullptr) *own_valid_bytes = contents.valid_bytes;
+    if (contents.valid_bytes == 0) continue;  // only a torn header: nothing was recorded
+    if (contents.fingerprint != print) refuse_journal(path, contents, campaign, print);
+    for (const auto& j : contents.records) {
+      RunRecord r;
+      try {
+        r = record_from_json(campaign, j);
+      } catch (const nlohmann::json::exception& e) {
+        throw InputError(path.string() + ": malformed record: " + e.what());
+      }
+      if (r.index < 0 || r.index >= campaign.runs) continue;  // beyond a reduced --runs
+      records.emplace(r.index, std::move(r));
+    }
+  }
+  return records;
+}
+
 }  // namespace
+
+void check_journals(const Campaign& campaign, const EngineOptions& options) {
+  (void)read_journals(campaign, options, nullptr);
+}
 
 bool execute_run(const Campaign& campaign, const RunFunction& run, const ReferenceRun& reference,
                  std::int64_t index, const std::atomic<bool>* stop, RunRecord& record) {
@@ -65,39 +129,14 @@ CampaignRunner::CampaignRunner(const Campaign& campaign, RunFunction run, Engine
   fs::create_directories(options_.out_dir, ec);
   if (ec || !fs::is_directory(options_.out_dir))
     throw InputError("--out", "", options_.out_dir, "a folder that can be created and written");
-
-  const std::string print = fingerprint(campaign_);
-  const fs::path own = fs::path(options_.out_dir) / options_.journal_name;
-  for (const auto& path : journals_in(options_.out_dir)) {
-    if (!options_.resume)
-      throw InputError(path.string() +
-                       ": a journal of an earlier campaign exists; pass --resume "
-                       "to continue it, or choose another --out");
-    const JournalContents contents = read_journal(path.string());
-    if (path == own) own_valid_bytes_ = contents.valid_bytes;
-    if (contents.valid_bytes == 0) continue;  // only a torn header: nothing was recorded
-    if (contents.fingerprint != print)
-      throw InputError(path.string(), "fingerprint", contents.fingerprint,
-                       "the fingerprint " + print + " of " + campaign_.file +
-                           " (seed, dispersions or data changed; use another --out)");
-    for (const auto& j : contents.records) {
-      RunRecord r;
-      try {
-        r = record_from_json(campaign_, j);
-      } catch (const nlohmann::json::exception& e) {
-        throw InputError(path.string() + ": malformed record: " + e.what());
-      }
-      if (r.index < 0 || r.index >= campaign_.runs) continue;  // beyond a reduced --runs
-      records_.emplace(r.index, std::move(r));
-    }
-  }
+  records_ = read_journals(campaign_, options_, &own_valid_bytes_);
   resumed_ = static_cast<std::int64_t>(records_.size());
 }
 
 void CampaignRunner::open_journal() {
   const fs::path own = fs::path(options_.out_dir) / options_.journal_name;
-  journal_ =
-      std::make_unique<JournalWriter>(own.string(), fingerprint(campaign_), own_valid_bytes_);
+  journal_ = std::make_unique<JournalWriter>(own.string(), fingerprint(campaign_), own_valid_bytes_,
+                                             data_files_json(campaign_.data_files));
 }
 
 bool CampaignRunner::run_reference() {

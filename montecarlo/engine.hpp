@@ -61,10 +61,16 @@ CampaignOutcome run_campaign(const Campaign& campaign, const RunFunction& run,
 bool execute_run(const Campaign& campaign, const RunFunction& run, const ReferenceRun& reference,
                  std::int64_t index, const std::atomic<bool>* stop, RunRecord& record);
 
+// What CampaignRunner checks of the journals in options.out_dir before anything runs: without
+// options.resume none may exist; with it each must carry the campaign's fingerprint, and one
+// whose data files differ is refused naming the files that changed. Throws InputError.
+void check_journals(const Campaign& campaign, const EngineOptions& options);
+
 // The building blocks of run_campaign, also used by the MPI runner.
 class CampaignRunner {
  public:
-  // Reads every journal*.jsonl in out_dir (all must carry this campaign's fingerprint). Without
+  // Reads every journal*.jsonl in out_dir (all must carry this campaign's fingerprint: a journal
+  // started with other data is refused naming the data files that changed). Without
   // options.resume, an existing journal is an InputError (a finished campaign is never
   // overwritten by accident).
   CampaignRunner(const Campaign& campaign, RunFunction run, EngineOptions options);

@@ -52,6 +52,7 @@ JournalContents read_journal(const std::string& path) {
     }
     if (line_no == 1 && j.contains(kHeaderKey)) {
       out.fingerprint = j.value("fingerprint", std::string());
+      if (j.contains("data_files")) out.data_files = j["data_files"];
     } else if (line_no == 1) {
       throw InputError(path, "line 1", line.substr(0, 40), "a campaign journal header");
     } else {
@@ -64,7 +65,7 @@ JournalContents read_journal(const std::string& path) {
 }
 
 JournalWriter::JournalWriter(const std::string& path, const std::string& fingerprint,
-                             std::uint64_t valid_bytes)
+                             std::uint64_t valid_bytes, const nlohmann::ordered_json& data_files)
     : path_(path) {
   // Never through a link or onto a device: a dangling link would create its target elsewhere, and
   // a resume would truncate it.
@@ -83,6 +84,7 @@ JournalWriter::JournalWriter(const std::string& path, const std::string& fingerp
     nlohmann::ordered_json header;
     header[kHeaderKey] = 1;
     header["fingerprint"] = fingerprint;
+    if (!data_files.is_null()) header["data_files"] = data_files;
     try {
       write_all(header.dump() + "\n");
     } catch (...) {

@@ -5,7 +5,8 @@
 // the previous sync returns, so every sync covers all lines written meanwhile (group commit) and
 // no run waits for the disk. After a crash only the last line can be incomplete; reading drops it
 // and the writer cuts it off before appending. The first line names the campaign's fingerprint, so
-// a journal is never resumed by a different campaign.
+// a journal is never resumed by a different campaign, and lists the data files the runs read with
+// their digests, so that a refused resume can say which file changed.
 #include <nlohmann/json.hpp>
 
 #include <condition_variable>
@@ -21,6 +22,7 @@ namespace hale::mc {
 struct JournalContents {
   bool exists = false;
   std::string fingerprint;              // from the header line; empty if none
+  nlohmann::json data_files;            // the header's list of data files; null if it has none
   std::vector<nlohmann::json> records;  // complete lines after the header, in file order
   std::uint64_t valid_bytes = 0;        // length up to the end of the last complete line
   bool torn_tail = false;               // an incomplete last line was dropped
@@ -34,8 +36,9 @@ JournalContents read_journal(const std::string& path);
 class JournalWriter {
  public:
   // Opens or creates `path`: cuts it to `valid_bytes` (dropping a torn tail) and writes the header
-  // if the file has none.
-  JournalWriter(const std::string& path, const std::string& fingerprint, std::uint64_t valid_bytes);
+  // if the file has none, with `data_files` (data_files_json of the campaign's) unless null.
+  JournalWriter(const std::string& path, const std::string& fingerprint, std::uint64_t valid_bytes,
+                const nlohmann::ordered_json& data_files = nullptr);
   ~JournalWriter();
   JournalWriter(const JournalWriter&) = delete;
   JournalWriter& operator=(const JournalWriter&) = delete;

@@ -15,6 +15,7 @@
 #include "common/error.hpp"
 #include "montecarlo/campaign.hpp"
 #include "montecarlo/command.hpp"
+#include "montecarlo/engine.hpp"
 #include "montecarlo/mpi_campaign.hpp"
 
 namespace {
@@ -43,10 +44,19 @@ int check_input(int argc, char** argv, std::string& message) {
     std::ostringstream ignored;
     hale::mc::CampaignOptions options;
     if (!parse(argc, argv, options, ignored)) return 0;
-    if (options.campaign_file.empty()) throw hale::InputError("--campaign", "", "", "a campaign file");
-    const auto binding = hale::cli::bind_takeoff(hale::mc::scenario_file_of(options.campaign_file));
-    hale::mc::Campaign campaign = hale::mc::load_campaign(options.campaign_file, binding.nominal);
-    hale::mc::apply_options(campaign, options);
+    // The campaign as run_campaign_command prepares it, with the same data files and so the same
+    // fingerprint as `hale mc`; then the journals in --out, so that a resume with changed data
+    // (or a journal without --resume) ends every rank with exit 2 before any collective call.
+    const bool runs = !options.dry_run && !options.only;
+    hale::mc::CampaignBinding binding;
+    const hale::mc::Campaign campaign =
+        hale::mc::prepare_campaign(options, hale::cli::bind_takeoff, binding, runs);
+    if (runs) {
+      hale::mc::EngineOptions engine;
+      engine.out_dir = options.out_dir;
+      engine.resume = options.resume;
+      hale::mc::check_journals(campaign, engine);
+    }
     return 0;
   } catch (const hale::InputError& e) {
     message = e.what();

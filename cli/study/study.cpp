@@ -1,5 +1,6 @@
 // The study's orchestration: steps in order, each skipped on --resume when its step.json exists
-// with the same fingerprint, then claims, figures and the report.
+// with the same fingerprint (the study file, its settings and every data file the steps read),
+// then claims, figures and the report.
 #include "cli/study/study.hpp"
 
 #include <chrono>
@@ -11,22 +12,44 @@
 #include "cli/study/study_steps.hpp"
 #include "common/csv.hpp"
 #include "common/error.hpp"
+#include "common/input_file.hpp"
+#include "montecarlo/campaign.hpp"
 
 namespace hale::study {
 namespace {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-// FNV-1a of the study text and the options that change results.
+// FNV-1a of the study text (with the options that change results) and of every data file the
+// steps read (StudyConfig::data_files).
 std::string fingerprint(const StudyConfig& c) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char ch : c.text) {
-    h ^= ch;
-    h *= 1099511628211ULL;
+  std::string canon = c.text;
+  for (const auto& f : c.data_files) canon += "\nfile:" + f.path + "=" + f.digest;
+  return content_digest(canon);
+}
+
+// A study made with other settings or other data is not continued: its finished steps would be
+// kept beside steps computed now. The message names every data file that changed.
+[[noreturn]] void refuse_resume(const StudyConfig& c, const std::string& out_dir,
+                                const std::string& marker, const json& m, const std::string& fp) {
+  const fs::path parent = fs::path(c.file).parent_path();
+  const std::string folder = parent.empty() ? std::string(".") : parent.string();
+  if (m.contains("data_files")) {
+    const auto changes =
+        mc::data_file_changes(mc::data_files_from_json(m["data_files"], marker), c.data_files, folder, "the study");
+    if (!changes.empty()) {
+      std::string text;
+      for (const auto& line : changes) text += (text.empty() ? "" : "; ") + line;
+      throw InputError(marker + ": " + text +
+                       ": resuming would keep steps computed with other data (restore the file, or use another --out)");
+    }
+  } else if (!c.data_files.empty()) {
+    throw InputError(out_dir, "--resume", m.value("fingerprint", ""),
+                     "a study that lists its data files (this one was started by an earlier version, so its "
+                     "steps may rest on other data; use another --out)");
   }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
+  throw InputError(out_dir, "--resume", m.value("fingerprint", ""),
+                   "a study made from the same study file and settings (fingerprint " + fp + ")");
 }
 
 struct Step {
@@ -50,11 +73,11 @@ int run_study(const StudyConfig& c, const StudyOptions& o, std::ostream& log) {
   if (o.resume && fs::exists(marker)) {
     std::ifstream in(marker);
     const json m = json::parse(in);
-    if (m.value("fingerprint", "") != fp)
-      throw InputError(o.out_dir, "--resume", m.value("fingerprint", ""),
-                       "a study made from the same study file and settings (fingerprint " + fp + ")");
+    if (m.value("fingerprint", "") != fp) refuse_resume(c, o.out_dir, marker, m, fp);
   }
-  write_text_file(marker, json{{"study", c.file}, {"fingerprint", fp}, {"state", "running"}}.dump(2) + "\n");
+  const json data_files = mc::data_files_json(c.data_files);
+  const json running = {{"study", c.file}, {"fingerprint", fp}, {"data_files", data_files}, {"state", "running"}};
+  write_text_file(marker, running.dump(2) + "\n");
 
   const Step steps[] = {
       {"1-nominal", "nominal takeoff", step_nominal, "ok"},
@@ -109,7 +132,8 @@ int run_study(const StudyConfig& c, const StudyOptions& o, std::ostream& log) {
   for (const json& cl : claims) all = all && cl["holds"].get<bool>();
   write_text_file(o.out_dir + "/claims.json", claims.dump(2) + "\n");
 
-  json m = {{"study", c.file}, {"fingerprint", fp}, {"state", stopped.empty() ? "finished" : "stopped"},
+  json m = {{"study", c.file}, {"fingerprint", fp}, {"data_files", data_files},
+            {"state", stopped.empty() ? "finished" : "stopped"},
             {"stopped", stopped}, {"claims_hold", all}, {"steps", done}};
   write_text_file(marker, m.dump(2) + "\n");  // the figures read the steps' results from it
   std::string figures_note;

@@ -1,12 +1,44 @@
 #include "cli/study/study_config.hpp"
 
+#include <filesystem>
 #include <sstream>
 
+#include "cli/takeoff_binding.hpp"
 #include "common/error.hpp"
+#include "montecarlo/command.hpp"
+#include "sim/scenario.hpp"
 
 namespace hale::study {
+namespace {
+
+StudyConfig read_study_config(const std::string& path, const Overrides& all_overrides);
+
+// The scenario as the steps load it (the model overrides; the nominal run and the linearisation
+// turn the wind and the noise off, which reads no other file) and the campaign as step 6 runs it
+// (the model overrides as its --set): every file read on the way, with the study file's own read.
+void record_data_files(StudyConfig& c, const InputRecorder& recorder) {
+  (void)sim::load_scenario(c.scenario_file, c.model_overrides);
+  mc::CampaignOptions o;
+  o.campaign_file = c.campaign_file;
+  for (const auto& m : c.model_overrides) o.set.push_back(m.path + "=" + m.value);
+  mc::CampaignBinding binding;
+  (void)mc::prepare_campaign(o, cli::bind_takeoff, binding, true);
+  const std::filesystem::path folder = std::filesystem::path(c.file).parent_path();
+  c.data_files = mc::relative_data_files(recorder.files(), folder.empty() ? "." : folder.string());
+}
+
+}  // namespace
 
 StudyConfig load_study_config(const std::string& path, const Overrides& all_overrides) {
+  const InputRecorder recorder;
+  StudyConfig c = read_study_config(path, all_overrides);
+  record_data_files(c, recorder);
+  return c;
+}
+
+namespace {
+
+StudyConfig read_study_config(const std::string& path, const Overrides& all_overrides) {
   Overrides overrides, model;
   for (const auto& o : all_overrides) {
     const bool is_model = o.path.starts_with("aircraft.") || o.path.starts_with("fcs.") ||
@@ -107,4 +139,5 @@ StudyConfig load_study_config(const std::string& path, const Overrides& all_over
   return c;
 }
 
+}  // namespace
 }  // namespace hale::study

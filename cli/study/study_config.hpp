@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "common/input_file.hpp"
 #include "common/yaml_access.hpp"
 
 namespace hale::study {
@@ -54,10 +55,16 @@ struct StudyConfig {
   // scenario.), applied in every step: the nominal run, the linearisation, the replay and every
   // Monte-Carlo run. For checking a changed law: --set fcs.pitch.k_theta=1.2.
   Overrides model_overrides;
+  // Every data file the study's results depend on, with its digest, path relative to the study
+  // file's folder (mc::relative_data_files): the study file, the campaign file, and every file
+  // the scenario and the campaign's runs read with the model overrides. Joins the fingerprint and
+  // is kept in study.json, so that a refused --resume names the file that changed.
+  std::vector<InputFileRead> data_files;
 };
 
 // Reads and validates the file; `overrides` replace values by path ("monte_carlo.runs=40"); those
-// of the aircraft, laws or scenario become model_overrides.
+// of the aircraft, laws or scenario become model_overrides. Loads the scenario and the campaign
+// once, as the steps will, to record data_files (so bad data is reported before any step).
 StudyConfig load_study_config(const std::string& path, const Overrides& overrides = {});
 
 }  // namespace hale::study

@@ -13,6 +13,15 @@ hale_add_test(test_montecarlo SOURCES ${HALE_MONTECARLO_TESTS} LIBS hale_mc_synt
 target_compile_definitions(test_montecarlo PRIVATE
                            MC_SYNTHETIC_EXE="$<TARGET_FILE:mc_synthetic_campaign>")
 add_dependencies(test_montecarlo mc_synthetic_campaign)
+# resume_fingerprint_test.cpp: `hale mc` (and `hale-mpi`) resumed on a copy of the shipped data.
+if(TARGET hale)
+  add_dependencies(test_montecarlo hale)
+endif()
+if(TARGET hale-mpi)
+  add_dependencies(test_montecarlo hale-mpi)
+  target_compile_definitions(test_montecarlo PRIVATE HALE_MPI_EXE="$<TARGET_FILE:hale-mpi>"
+                                                     HALE_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
 
 if(HALE_WITH_MPI)
   add_executable(mc_synthetic_campaign_mpi synthetic_campaign_mpi_main.cpp)
