@@ -97,6 +97,7 @@ hale::mc::CampaignBinding bind_takeoff(const std::string& scenario_file) {
   b.load_data = [scenario_file](const mc::RunCase& c) {
     (void)hale::sim::load_scenario(scenario_file, c.overrides);
   };
+  b.channels = {"altitude_m"};  // what run_one records
   return b;
 }
 

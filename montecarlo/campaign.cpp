@@ -75,7 +75,8 @@ Campaign parse_campaign(const YAML::Node& root, const std::string& file,
   c.name = top.text("name");
   c.scenario_file = top.has("scenario") ? top.file_path("scenario") : std::string();
   c.runs = top.integer("runs");
-  if (c.runs < 1) top.fail("runs", std::to_string(c.runs), "an integer >= 1");
+  if (c.runs < 1 || c.runs > kMaxRuns)
+    top.fail("runs", std::to_string(c.runs), "an integer in [1, " + std::to_string(kMaxRuns) + "]");
   c.master_seed = read_seed(top);
   c.common = read_overrides(top, "set");
   c.reference = read_overrides(top, "reference");
@@ -99,6 +100,7 @@ Campaign parse_campaign(const YAML::Node& root, const std::string& file,
     c.deviation.channel = dev.text("channel", c.deviation.channel);
     if (dev.has("bound")) {
       c.deviation.bound = dev.positive("bound");
+      if (c.deviation.bound > 1e6) dev.fail("bound", dev.text("bound"), "a number in (0, 1e6]");
       c.deviation.has_bound = true;
     }
     c.deviation.confidence = dev.number("confidence", c.deviation.confidence);

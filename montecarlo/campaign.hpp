@@ -23,6 +23,10 @@ struct DeviationSettings {
   std::vector<double> quantile_levels = {0.0, 0.01, 0.05, 0.25, 0.5, 0.75, 0.95, 0.99, 1.0};
 };
 
+// A campaign's run count: the samples table and the records grow with it; 1e7 runs of the
+// takeoff would take weeks on any machine this toolkit targets.
+inline constexpr int kMaxRuns = 10'000'000;
+
 struct Campaign {
   std::string file;  // the campaign file, for messages
   std::string name;

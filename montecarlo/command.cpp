@@ -3,6 +3,7 @@
 #include <charconv>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 #include <unistd.h>
 
 #include "common/csv.hpp"
@@ -44,13 +45,17 @@ void add_campaign_options(po::options_description& desc, CampaignOptions& o) {
 
 void apply_options(Campaign& c, const CampaignOptions& o) {
   if (o.runs) {
-    if (*o.runs < 1) throw InputError("--runs", "", std::to_string(*o.runs), "an integer >= 1");
+    if (*o.runs < 1 || *o.runs > kMaxRuns)
+      throw InputError("hale mc", "--runs", std::to_string(*o.runs),
+                       "an integer in [1, " + std::to_string(kMaxRuns) + "]");
     c.runs = *o.runs;
   }
   if (o.seed) c.master_seed = *o.seed;
   if (o.bound) {
-    if (!(*o.bound > 0.0))
-      throw InputError("--bound", "", std::to_string(*o.bound), "a number > 0");
+    // In the channel's unit (metres of altitude): beyond 1e6 no deviation is meant.
+    if (!(*o.bound > 0.0 && *o.bound <= 1e6))
+      throw InputError("hale mc", "--bound", (std::ostringstream() << *o.bound).str(),
+                       "a number in (0, 1e6]");
     c.deviation.bound = *o.bound;
     c.deviation.has_bound = true;
   }
@@ -80,11 +85,36 @@ void record_data_files(Campaign& campaign, const CampaignBinding& binding) {
   campaign.data_files = relative_data_files(recorder.files(), campaign_folder(campaign));
 }
 
+namespace {
+
+void check_channel(const Campaign& campaign, const CampaignBinding& binding) {
+  if (binding.channels.empty()) return;
+  std::string list;
+  for (const auto& name : binding.channels) {
+    if (name == campaign.deviation.channel) return;
+    list += (list.empty() ? "" : ", ") + name;
+  }
+  throw InputError(campaign.file, "deviation.channel", campaign.deviation.channel,
+                   "a channel the runs record: " + list);
+}
+
+}  // namespace
+
 Campaign prepare_campaign(const CampaignOptions& o, const BindFunction& bind,
                           CampaignBinding& binding, bool record_data) {
   if (o.campaign_file.empty()) throw InputError("--campaign", "", "", "a campaign file");
-  binding = bind(scenario_file_of(o.campaign_file));
+  const std::string scenario = scenario_file_of(o.campaign_file);
+  try {
+    binding = bind(scenario);
+  } catch (const InputError&) {
+    // `scenario` is optional for a binding that needs none; one that does fails on the empty path.
+    if (scenario.empty())
+      throw InputError(o.campaign_file, "scenario", "<missing>",
+                       "the scenario file the runs fly, relative to the campaign file");
+    throw;
+  }
   Campaign campaign = load_campaign(o.campaign_file, binding.nominal);
+  check_channel(campaign, binding);
   apply_options(campaign, o);
   campaign.data_identity = binding.data_identity;
   if (record_data) record_data_files(campaign, binding);

@@ -60,6 +60,9 @@ struct CampaignBinding {
   // overrides, every file they name) on the calling thread, reading every file afresh (no
   // cache), so that record_data_files() sees them all.
   std::function<void(const RunCase&)> load_data = {};
+  // Optional: the channels a run records; the campaign's deviation.channel must be one of them
+  // (checked when the campaign loads, not after the reference run). Empty: not checked.
+  std::vector<std::string> channels = {};
 };
 using BindFunction = std::function<CampaignBinding(const std::string& scenario_file)>;
 

@@ -20,6 +20,20 @@ namespace {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
+// A record this study wrote (study.json, a step's step.json), read back on --resume. One that does
+// not parse was changed by hand or by another program: bad input, named, not an internal error.
+json read_study_record(const std::string& path) {
+  const std::string text = read_input_file(path);
+  try {
+    json j = json::parse(text);
+    if (!j.is_object()) throw InputError(path, "", "", "a JSON object written by hale study");
+    return j;
+  } catch (const json::exception& e) {
+    throw InputError(path, "", "", std::string("a JSON record written by hale study (") + e.what() +
+                                       "); remove the folder or use another --out");
+  }
+}
+
 // FNV-1a of the study text (with the options that change results) and of every data file the
 // steps read (StudyConfig::data_files).
 std::string fingerprint(const StudyConfig& c) {
@@ -71,8 +85,7 @@ int run_study(const StudyConfig& c, const StudyOptions& o, std::ostream& log) {
     throw InputError(o.out_dir, "--out", o.out_dir, "an empty folder, or --resume to continue the study in it");
   }
   if (o.resume && fs::exists(marker)) {
-    std::ifstream in(marker);
-    const json m = json::parse(in);
+    const json m = read_study_record(marker);
     if (m.value("fingerprint", "") != fp) refuse_resume(c, o.out_dir, marker, m, fp);
   }
   const json data_files = mc::data_files_json(c.data_files);
@@ -104,8 +117,7 @@ int run_study(const StudyConfig& c, const StudyOptions& o, std::ostream& log) {
     x.dir = o.out_dir + "/" + s.name;
     const std::string record = x.dir + "/step.json";
     if (o.resume && fs::exists(record)) {
-      std::ifstream in(record);
-      json saved = json::parse(in);
+      json saved = read_study_record(record);
       if (saved.value("fingerprint", "") == fp) {
         done[s.name] = saved["result"];
         log << "[" << index << of << s.title << ": done before, kept\n";

@@ -13,6 +13,19 @@ namespace {
 
 StudyConfig read_study_config(const std::string& path, const Overrides& all_overrides);
 
+// The trajectory cover's key must be one the campaign disperses: otherwise the cover would be
+// skipped while the report still named it.
+void check_trajectory_cover(const StudyConfig& c, const mc::Campaign& campaign) {
+  if (c.trajectory_cover.empty()) return;
+  std::string keys;
+  for (const auto& d : campaign.dispersions) {
+    if (d.key == c.trajectory_cover) return;
+    keys += (keys.empty() ? "" : ", ") + d.key;
+  }
+  throw InputError(c.file, "iqc.trajectory_cover.key", c.trajectory_cover,
+                   "none, or a key " + c.campaign_file + " disperses: " + keys);
+}
+
 // The scenario as the steps load it (the model overrides; the nominal run and the linearisation
 // turn the wind and the noise off, which reads no other file) and the campaign as step 6 runs it
 // (the model overrides as its --set): every file read on the way, with the study file's own read.
@@ -22,7 +35,8 @@ void record_data_files(StudyConfig& c, const InputRecorder& recorder) {
   o.campaign_file = c.campaign_file;
   for (const auto& m : c.model_overrides) o.set.push_back(m.path + "=" + m.value);
   mc::CampaignBinding binding;
-  (void)mc::prepare_campaign(o, cli::bind_takeoff, binding, true);
+  const mc::Campaign campaign = mc::prepare_campaign(o, cli::bind_takeoff, binding, true);
+  check_trajectory_cover(c, campaign);
   const std::filesystem::path folder = std::filesystem::path(c.file).parent_path();
   c.data_files = mc::relative_data_files(recorder.files(), folder.empty() ? "." : folder.string());
 }

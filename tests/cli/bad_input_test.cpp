@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <vector>
 
 #include "cli_runner.hpp"
 
@@ -132,6 +134,58 @@ TEST(BadInput, AnFcsEnvelopeWiderThanTheActuatorIsRefused) {
   expect_bad_input(
       "sim --scenario data/scenarios/takeoff.yaml --set fcs.surfaces.rudder.rate_max_degps=61",
       {"surfaces.rudder.rate_max_degps", "at most 60"});
+}
+
+// The shipped campaign copied with one line replaced (the data folders beside it).
+std::string campaign_with(const std::string& name, const std::string& from, const std::string& to) {
+  namespace fs = std::filesystem;
+  const std::string root = temp_dir("campaign_" + name);
+  fs::create_directories(root);
+  for (const char* folder : {"campaigns", "scenarios", "hale"})
+    fs::copy(std::string(HALE_SOURCE_DIR) + "/data/" + folder, root + "/" + folder,
+             fs::copy_options::recursive);
+  const std::string file = root + "/campaigns/takeoff.yaml";
+  std::ifstream in(file);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  std::ofstream(file) << text;
+  return file;
+}
+
+// Campaign and study inputs that used to fail late, unclearly or not at all are refused when
+// they load, naming the file and the key.
+TEST(BadInput, CampaignAndStudyInputsAreCheckedWhenTheyLoad) {
+  const std::pair<std::string, std::vector<std::string>> cases[] = {
+      {"mc --campaign " + campaign_with("no_scenario", "scenario: ../scenarios/takeoff.yaml", "") +
+           " --runs 2",
+       {"takeoff.yaml", "'scenario'", "<missing>"}},
+      {"mc --campaign " + campaign_with("channel", "channel: altitude_m", "channel: altitude_mm") +
+           " --runs 2",
+       {"deviation.channel", "altitude_mm", "altitude_m"}},
+      {"mc --campaign data/campaigns/takeoff.yaml --runs 2000000000", {"--runs", "10000000"}},
+      {"study --set iqc.trajectory_cover.key=scenario.initial.altitude_m",
+       {"iqc.trajectory_cover.key", "scenario.initial.veas_mps"}},
+  };
+  for (const auto& [args, fragments] : cases) {
+    const CliResult r = run_hale(args + " --out " + temp_dir("load_checks"));
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
+    EXPECT_EQ(r.output.find("reference run"), std::string::npos) << "refused before any run";
+    for (const auto& f : fragments)
+      EXPECT_NE(r.output.find(f), std::string::npos) << args << ": no '" << f << "' in\n" << r.output;
+  }
+}
+
+TEST(BadInput, ACorruptStudyRecordIsNamedOnResume) {
+  const std::string dir = temp_dir("corrupt_study");
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/study.json") << "{\"state\": \"run";
+  const CliResult r = run_hale("study --resume --out " + dir);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(dir + "/study.json"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("written by hale study"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("internal error"), std::string::npos) << r.output;
 }
 
 TEST(BadInput, UnknownVerbAndMissingOption) {
