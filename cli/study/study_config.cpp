@@ -77,14 +77,16 @@ StudyConfig read_study_config(const std::string& path, const Overrides& all_over
     const YamlMap l = top.map("linearize");
     l.allow_only({"order", "grid_s"});
     c.order = l.integer("order", c.order);
-    if (c.order < 0) l.fail("order", std::to_string(c.order), "an order >= 0 (0: no reduction)");
+    if (c.order < 0 || c.order > 1000)
+      l.fail("order", std::to_string(c.order), "an order in [0, 1000] (0: no reduction)");
     c.grid_s = l.number_in("grid_s", 1e-3, 1.0, c.grid_s);
   }
   const YamlMap q = top.map("iqc");
   q.allow_only({"threads", "design_bound", "bound_sweep", "horizons_s", "horizon_bound", "replay_bound",
                 "trajectory_cover"});
   c.threads = q.integer("threads", 0);
-  if (c.threads < 0) q.fail("threads", std::to_string(c.threads), "0 (all cores) or a count");
+  if (c.threads < 0 || c.threads > 1024)
+    q.fail("threads", std::to_string(c.threads), "0 (all cores) or a count up to 1024");
   c.design_bound = q.number_in("design_bound", 1e-6, 0.999);
   const YamlMap s = q.map("bound_sweep");
   s.allow_only({"start", "step", "stop", "resolution"});
@@ -92,11 +94,17 @@ StudyConfig read_study_config(const std::string& path, const Overrides& all_over
   c.sweep.step = s.number_in("step", 1e-4, 0.999);
   c.sweep.stop = s.number_in("stop", c.sweep.start, 0.999);
   c.sweep.resolution = s.number_in("resolution", 1e-5, c.sweep.step, std::min(0.01, c.sweep.step));
+  if ((c.sweep.stop - c.sweep.start) / c.sweep.step > 1000.0)
+    s.fail("step", s.text("step"), "at most 1000 analyses over [start, stop] (each is a full bound)");
   c.horizons_s = q.numbers("horizons_s");
-  if (c.horizons_s.empty()) q.fail("horizons_s", "[]", "at least one final time after release [s]");
+  if (c.horizons_s.empty() || c.horizons_s.size() > 100)
+    q.fail("horizons_s", std::to_string(c.horizons_s.size()) + " times",
+           "1 to 100 final times after release [s]");
   for (std::size_t i = 0; i < c.horizons_s.size(); ++i) {
-    if (!(c.horizons_s[i] > 0.0) || (i > 0 && !(c.horizons_s[i] > c.horizons_s[i - 1])))
-      q.fail("horizons_s", std::to_string(c.horizons_s[i]), "increasing times > 0 s after release");
+    if (!(c.horizons_s[i] > 0.0 && c.horizons_s[i] <= 1e4) ||
+        (i > 0 && !(c.horizons_s[i] > c.horizons_s[i - 1])))
+      q.fail("horizons_s", std::to_string(c.horizons_s[i]),
+             "increasing times in (0, 1e4] s after release");
   }
   c.horizon_bound = q.number_in("horizon_bound", 0.0, 0.999, c.design_bound);
   if (q.has("trajectory_cover")) {
@@ -105,7 +113,8 @@ StudyConfig read_study_config(const std::string& path, const Overrides& all_over
     c.trajectory_cover = tc.text("key");
     if (c.trajectory_cover == "none") c.trajectory_cover.clear();
     c.trajectory_samples = tc.integer("samples", c.trajectory_samples);
-    if (c.trajectory_samples < 2) tc.fail("samples", std::to_string(c.trajectory_samples), "an integer >= 2");
+    if (c.trajectory_samples < 2 || c.trajectory_samples > 1000)
+      tc.fail("samples", std::to_string(c.trajectory_samples), "an integer in [2, 1000]");
   }
   c.replay_bound = q.number_in("replay_bound", 0.0, 0.999, 0.001);
   if (top.has("lower_bounds")) {
@@ -130,7 +139,8 @@ StudyConfig read_study_config(const std::string& path, const Overrides& all_over
     m.allow_only({"runs"});
     if (m.has("runs")) {
       const int runs = m.integer("runs");
-      if (runs < 1) m.fail("runs", std::to_string(runs), "at least 1 run");
+      if (runs < 1 || runs > mc::kMaxRuns)
+        m.fail("runs", std::to_string(runs), "1 to " + std::to_string(mc::kMaxRuns) + " runs");
       c.runs = runs;
     }
   }
@@ -142,12 +152,13 @@ StudyConfig read_study_config(const std::string& path, const Overrides& all_over
   if (top.has("paper")) {
     const YamlMap p = top.map("paper");
     for (const auto& kv : root["paper"]) {
-      const std::string key = kv.first.as<std::string>();
-      try {
-        c.paper[key] = kv.second.as<double>();
-      } catch (const YAML::Exception&) {
+      // A published number (finite, as every number read) or a text such as a figure's name.
+      const std::string key = kv.first.Scalar();
+      double number = 0.0;
+      if (YAML::convert<double>::decode(kv.second, number))
+        c.paper[key] = p.number(key);
+      else
         c.paper[key] = p.text(key);
-      }
     }
   }
   return c;

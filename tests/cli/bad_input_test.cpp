@@ -167,6 +167,10 @@ TEST(BadInput, CampaignAndStudyInputsAreCheckedWhenTheyLoad) {
       {"mc --campaign data/campaigns/takeoff.yaml --runs 2000000000", {"--runs", "10000000"}},
       {"study --set iqc.trajectory_cover.key=scenario.initial.altitude_m",
        {"iqc.trajectory_cover.key", "scenario.initial.veas_mps"}},
+      {"study --set 'iqc.horizons_s=[5, 1e5]'", {"iqc.horizons_s", "1e4"}},
+      {"study --set iqc.bound_sweep.step=1e-4 --set iqc.bound_sweep.resolution=1e-5",
+       {"iqc.bound_sweep.step", "at most 1000 analyses"}},
+      {"study --set monte_carlo.runs=20000000", {"monte_carlo.runs"}},
   };
   for (const auto& [args, fragments] : cases) {
     const CliResult r = run_hale(args + " --out " + temp_dir("load_checks"));
