@@ -68,15 +68,22 @@ int run_iqc(const std::vector<std::string>& args) {
       "write-example", po::value(&example_dir),
       "write the 20-state LTV example problem into a folder and exit");
   if (!hale::cli::parse_options("iqc", "--problem FILE [options]", desc, args, vm)) return 0;
+  // An option that would be ignored is an error: it cannot have meant nothing.
+  if (!example_dir.empty() && vm.size() > 1)
+    throw hale::InputError("hale iqc: --write-example DIR takes no other options");
   if (!example_dir.empty()) {
     hale::iqc::write_example_problem(example_dir);
     std::cerr << "wrote " << example_dir << "/example_ltv20.mat and example_ltv20.yaml\n";
     return 0;
   }
   if (problem_file.empty()) throw hale::InputError("hale iqc: --problem FILE is required");
-  if (threads < 0) throw hale::InputError("--threads", "", std::to_string(threads), "K >= 1");
+  const bool bound_given = vm.count("bound") > 0;
+  if (bound_given) hale::iqc::check_uncertainty_bound(bound, "--bound");
+  if (vm.count("threads") > 0) hale::iqc::check_threads_option(threads, "--threads");
   if (!sweep_bound.empty() && !sweep_horizon.empty())
     throw hale::InputError("hale iqc: give --sweep-bound or --sweep-horizon, not both");
+  if (bound_given && !sweep_bound.empty())
+    throw hale::InputError("hale iqc: give --bound or --sweep-bound, not both");
   if (!worst_out.empty() && (!sweep_bound.empty() || !sweep_horizon.empty()))
     throw hale::InputError("hale iqc: --worst-case-out needs a single analysis, not a sweep");
   if (!worst_out.empty()) hale::check_output_file_option(worst_out, "--worst-case-out");
@@ -88,12 +95,10 @@ int run_iqc(const std::vector<std::string>& args) {
   const bool has_bound =
       std::any_of(base.uncertainty.blocks().begin(), base.uncertainty.blocks().end(),
                   [](const auto& b) { return b->has_bound(); });
-  if ((bound >= 0.0 || !sweep_bound.empty()) && !has_bound)
+  if ((bound_given || !sweep_bound.empty()) && !has_bound)
     throw hale::InputError(problem_file, "uncertainty", "no block with a bound",
                            "a dynamic_lti or static_real block for --bound / --sweep-bound");
-  if (vm.count("bound") && !(bound >= 0.0))
-    throw hale::InputError("--bound", "", std::to_string(bound), "B >= 0");
-  if (bound >= 0.0) base.uncertainty.set_bound(bound);
+  if (bound_given) base.uncertainty.set_bound(bound);
 
   const bool json = vm.count("json") > 0;
   if (sweep_bound.empty() && sweep_horizon.empty()) {
@@ -122,7 +127,7 @@ int run_iqc(const std::vector<std::string>& args) {
   for (double v : values) {
     AnalysisProblem p = base;
     if (over_bound) {
-      if (v < 0.0) throw hale::InputError("--sweep-bound", "", sweep_bound, "bounds >= 0");
+      hale::iqc::check_uncertainty_bound(v, "--sweep-bound " + sweep_bound);
       p.uncertainty.set_bound(v);
     } else {
       if (!(v > 0.0))

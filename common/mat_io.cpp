@@ -2,11 +2,16 @@
 
 #include <matio.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <memory>
+#include <set>
+#include <zlib.h>  // matio's own dependency (its pkg-config libraries include -lz)
 
 #include "common/csv.hpp"
 #include "common/error.hpp"
+#include "common/input_file.hpp"
 
 namespace hale {
 namespace {
@@ -78,6 +83,308 @@ std::vector<std::string> read_cell_strings(matvar_t* v, const std::string& file,
   return out;
 }
 
+// ---- Structure of a MATLAB v5 file ----------------------------------------------------------
+// matio trusts the sizes written in a file: a variable that claims more data than the file holds
+// is read short, a truncated last variable silently ends the list of variables, and the
+// dimensions of a header are allocated as given (a flipped byte asked for 3 GB). So the structure
+// of every variable is checked against the bytes before matio reads the file: the variables must
+// tile the file exactly, every header's dimensions must agree with the data it holds, and all of
+// them together stay within kMaxMatEntries and kMaxMatInflatedBytes.
+
+// The bytes of a file, or of one element of it, read in the file's byte order.
+class ByteView {
+ public:
+  ByteView(const unsigned char* data, std::size_t size, bool big_endian)
+      : data_(data), size_(size), big_(big_endian) {}
+  [[nodiscard]] std::size_t size() const { return size_; }
+  [[nodiscard]] const unsigned char* at(std::size_t i) const { return data_ + i; }
+  // The caller checks that 4 bytes are there.
+  [[nodiscard]] std::uint32_t u32(std::size_t i) const {
+    const unsigned char* p = data_ + i;
+    return big_ ? (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) |
+                      (std::uint32_t{p[2]} << 8) | std::uint32_t{p[3]}
+                : (std::uint32_t{p[3]} << 24) | (std::uint32_t{p[2]} << 16) |
+                      (std::uint32_t{p[1]} << 8) | std::uint32_t{p[0]};
+  }
+  [[nodiscard]] ByteView sub(std::size_t i, std::size_t n) const { return {data_ + i, n, big_}; }
+  [[nodiscard]] bool big_endian() const { return big_; }
+
+ private:
+  const unsigned char* data_;
+  std::size_t size_;
+  bool big_;
+};
+
+// One data element: its type, the size of its data, where the data starts and where the next
+// element starts.
+struct Element {
+  std::uint32_t type = 0;
+  std::size_t size = 0;
+  std::size_t data = 0;
+  std::size_t next = 0;
+};
+
+// The element at `i`: an 8-byte tag and its data padded to 8 bytes, or the small form (a 4-byte
+// tag with the size in its upper half and up to 4 bytes of data). False if it does not fit.
+bool element_at(const ByteView& b, std::size_t i, Element& e) {
+  if (i > b.size() || b.size() - i < 8) return false;
+  const std::uint32_t word = b.u32(i);
+  if ((word >> 16) != 0) {
+    e.type = word & 0xffffu;
+    e.size = word >> 16;
+    e.data = i + 4;
+    e.next = i + 8;
+    return e.size <= 4;
+  }
+  e.type = word;
+  e.size = b.u32(i + 4);
+  e.data = i + 8;
+  if (e.size > b.size() - e.data) return false;
+  // The padding of the last element of a variable may be missing.
+  e.next = e.data + std::min<std::size_t>((e.size + 7) / 8 * 8, b.size() - e.data);
+  return true;
+}
+
+// Bytes per entry of a numeric storage type (0: not numeric).
+std::size_t numeric_width(std::uint32_t type) {
+  switch (type) {
+    case MAT_T_INT8:
+    case MAT_T_UINT8:
+      return 1;
+    case MAT_T_INT16:
+    case MAT_T_UINT16:
+      return 2;
+    case MAT_T_INT32:
+    case MAT_T_UINT32:
+    case MAT_T_SINGLE:
+      return 4;
+    case MAT_T_DOUBLE:
+    case MAT_T_INT64:
+    case MAT_T_UINT64:
+      return 8;
+    default:
+      return 0;
+  }
+}
+
+// Bytes per character of a char storage type (0: not text).
+std::size_t char_width(std::uint32_t type) {
+  switch (type) {
+    case MAT_T_INT8:
+    case MAT_T_UINT8:
+    case MAT_T_UTF8:
+      return 1;
+    case MAT_T_INT16:
+    case MAT_T_UINT16:
+    case MAT_T_UTF16:
+      return 2;
+    default:
+      return 0;
+  }
+}
+
+std::string dims_text(const std::vector<std::size_t>& dims) {
+  std::string s;
+  for (std::size_t i = 0; i < dims.size(); ++i) s += (i ? "x" : "") + std::to_string(dims[i]);
+  return s;
+}
+
+class MatScanner {
+ public:
+  MatScanner(const std::string& bytes, std::string path) : bytes_(bytes), path_(std::move(path)) {}
+
+  // The variable names in file order; an InputError for anything matio would misread.
+  std::vector<std::string> scan() {
+    const std::size_t size = bytes_.size();
+    const auto* data = reinterpret_cast<const unsigned char*>(bytes_.data());
+    if (size < 128)
+      throw InputError(path_, "", std::to_string(size) + " bytes",
+                       "a MATLAB v5 .mat file (a 128-byte header, then the variables)");
+    const bool little = data[126] == 'I' && data[127] == 'M';
+    const bool big = data[126] == 'M' && data[127] == 'I';
+    if (!little && !big)
+      throw InputError(path_, "", "no MATLAB v5 header",
+                       "a MATLAB v5 .mat file (save -v7 or -v6, scipy.io.savemat)");
+    const ByteView file(data, size, big);
+    const unsigned version =
+        big ? (unsigned{data[124]} << 8) | data[125] : (unsigned{data[125]} << 8) | data[124];
+    if (version == 0x0200)
+      throw InputError(path_, "", "a MATLAB v7.3 (HDF5) file",
+                       "a MATLAB v5 file (save with -v7 or -v6, not -v7.3)");
+    if (version != 0x0100)
+      throw InputError(path_, "", "header version " + std::to_string(version),
+                       "a MATLAB v5 .mat file (version 256)");
+    std::vector<std::string> names;
+    std::set<std::string> seen;
+    std::size_t pos = 128;
+    while (pos < size) {
+      const std::string label = "variable " + std::to_string(names.size() + 1);
+      const std::size_t left = size - pos;
+      if (left < 8)
+        throw InputError(path_, label, std::to_string(left) + " bytes after the last variable",
+                         "a complete variable (the file is truncated)");
+      const std::uint32_t type = file.u32(pos);
+      const std::size_t n = file.u32(pos + 4);
+      if (n > left - 8)
+        throw InputError(path_, label,
+                         std::to_string(n) + " bytes declared, " + std::to_string(left - 8) +
+                             " left in the file",
+                         "a complete variable (the file is truncated)");
+      std::string inflated;
+      ByteView matrix = file.sub(pos + 8, n);
+      if (type == MAT_T_COMPRESSED) {
+        inflated = inflate_variable(data + pos + 8, n, label);
+        const ByteView inner(reinterpret_cast<const unsigned char*>(inflated.data()),
+                             inflated.size(), big);
+        Element e;
+        if (!element_at(inner, 0, e) || e.type != MAT_T_MATRIX)
+          throw InputError(path_, label, "compressed data that is not one array",
+                           "a well-formed MATLAB v5 variable (the file is corrupt)");
+        matrix = inner.sub(e.data, e.size);
+      } else if (type != MAT_T_MATRIX) {
+        throw InputError(path_, label, "an element of type " + std::to_string(type),
+                         "a MATLAB array (miMATRIX or miCOMPRESSED): the file is corrupt");
+      }
+      const std::string name = scan_array(matrix, label, false);
+      if (!seen.insert(name).second)
+        throw InputError(path_, name, "a second variable '" + name + "'", "each variable once");
+      names.push_back(name);
+      pos += 8 + n;
+    }
+    return names;
+  }
+
+ private:
+  // The inflated bytes of one compressed variable, within what is left of kMaxMatInflatedBytes.
+  std::string inflate_variable(const unsigned char* in, std::size_t n, const std::string& label) {
+    z_stream z{};
+    if (inflateInit(&z) != Z_OK) throw InputError(path_ + ": cannot initialise zlib");
+    z.next_in = const_cast<unsigned char*>(in);  // zlib does not write its input
+    z.avail_in = static_cast<uInt>(n);
+    std::string out;
+    std::vector<unsigned char> buffer(std::size_t{1} << 16);
+    int rc = Z_OK;
+    bool over = false;
+    while (rc == Z_OK) {
+      z.next_out = buffer.data();
+      z.avail_out = static_cast<uInt>(buffer.size());
+      rc = inflate(&z, Z_NO_FLUSH);
+      if (rc != Z_OK && rc != Z_STREAM_END) break;
+      const std::size_t got = buffer.size() - z.avail_out;
+      if (got > kMaxMatInflatedBytes - inflated_bytes_ - out.size()) {
+        over = true;
+        break;
+      }
+      out.append(reinterpret_cast<const char*>(buffer.data()), got);
+    }
+    inflateEnd(&z);
+    if (over)
+      throw InputError(
+          path_, label,
+          "more than " + std::to_string(kMaxMatInflatedBytes) + " bytes of data once inflated",
+          "at most that much in a file (a compressed file is bounded like one "
+          "that is not)");
+    if (rc != Z_STREAM_END)
+      throw InputError(path_, label, "compressed data that does not inflate",
+                       "a complete compressed variable (the file is truncated or corrupt)");
+    inflated_bytes_ += out.size();
+    return out;
+  }
+
+  // Checks one array (the contents of a miMATRIX element) and returns its name.
+  std::string scan_array(const ByteView& m, const std::string& hint, bool in_cell) {
+    Element flags, dims, name;
+    auto corrupt = [&](const std::string& label, const std::string& what) {
+      throw InputError(path_, label, what,
+                       "a well-formed MATLAB v5 variable (the file is corrupt)");
+    };
+    if (!element_at(m, 0, flags) || (flags.type != MAT_T_UINT32 && flags.type != MAT_T_INT32) ||
+        flags.size != 8)
+      corrupt(hint, "unreadable array flags");
+    const std::uint32_t f = m.u32(flags.data);
+    const auto cls = static_cast<int>(f & 0xffu);
+    const bool complex = (f & 0x0800u) != 0;
+    if (!element_at(m, flags.next, dims) || dims.type != MAT_T_INT32 || dims.size % 4 != 0 ||
+        dims.size < 8)
+      corrupt(hint, "unreadable dimensions");
+    if (!element_at(m, dims.next, name) || name.type != MAT_T_INT8)
+      corrupt(hint, "unreadable name");
+    std::string var_name(reinterpret_cast<const char*>(m.at(name.data)), name.size);
+    var_name.resize(std::min(var_name.size(), var_name.find('\0')));  // as matio's C string
+    const std::string label = var_name.empty() || in_cell ? hint : var_name;
+    // The number of entries, exactly (the dimensions are 32-bit, so a product of up to 13 of
+    // them can overflow 64 bits: that is a count no data can match either).
+    std::vector<std::size_t> d;
+    std::uint64_t entries = 1;
+    bool overflow = false;
+    for (std::size_t i = 0; i < dims.size / 4; ++i) {
+      const auto di = static_cast<std::int32_t>(m.u32(dims.data + 4 * i));
+      if (di < 0) corrupt(label, "a negative dimension");
+      d.push_back(static_cast<std::size_t>(di));
+      overflow =
+          overflow || __builtin_mul_overflow(entries, static_cast<std::uint64_t>(di), &entries);
+    }
+    if (entries == 0) overflow = false;
+    const std::string count = overflow ? std::string("too many") : std::to_string(entries);
+    Element body;
+    const bool has_body = element_at(m, name.next, body);
+    // The data must be what the header says: a header that claims more (a flipped byte) would
+    // have matio allocate it and read past the variable.
+    auto check_body = [&](std::size_t width, bool at_least) {
+      const std::uint64_t held = has_body ? body.size : 0;
+      // entries <= held first: the product cannot overflow then.
+      const bool matches =
+          !overflow && entries <= held && (at_least ? true : held == entries * width);
+      if (!matches)
+        throw InputError(path_, label,
+                         dims_text(d) + " (" + count + " entries) holding " + std::to_string(held) +
+                             " bytes of data",
+                         "data matching the dimensions (the file is corrupt)");
+    };
+    if (in_cell && cls != MAT_C_CHAR)
+      throw InputError(path_, hint, "not a char array", "a cell array of strings");
+    if (cls == MAT_C_DOUBLE && !complex) {
+      const std::size_t width = has_body ? numeric_width(body.type) : 1;
+      if (width == 0) corrupt(label, "numbers of storage type " + std::to_string(body.type));
+      check_body(width, false);
+    } else if (cls == MAT_C_CHAR) {
+      const std::size_t width = has_body ? char_width(body.type) : 1;
+      if (width == 0) corrupt(label, "text of storage type " + std::to_string(body.type));
+      // UTF-8 takes at least one byte per character (the names must be ASCII: exactly one).
+      check_body(width, has_body && body.type == MAT_T_UTF8);
+    } else if (cls == MAT_C_CELL) {
+      // Each cell is an element of its own: a count the data does not hold ends at the first
+      // missing one, before matio allocates the cells.
+      std::size_t at = name.next;
+      for (std::uint64_t k = 0; !overflow && k < entries; ++k) {
+        const std::string cell = label + "{" + std::to_string(k + 1) + "}";
+        Element e;
+        if (!element_at(m, at, e) || e.type != MAT_T_MATRIX)
+          corrupt(cell, "a missing or unreadable cell");
+        scan_array(m.sub(e.data, e.size), cell, true);
+        at = e.next;
+      }
+      if (overflow) corrupt(label, dims_text(d) + " cells");
+    } else {
+      throw InputError(path_, label, "a variable of another class (struct, integer, complex, ...)",
+                       "a real double array or a list of strings");
+    }
+    // Consistent, and still more than any system file needs (integer-valued doubles stored as
+    // bytes, or a compressed variable).
+    if (entries > kMaxMatEntries - entries_)
+      throw InputError(
+          path_, label, dims_text(d) + " (" + count + " entries)",
+          "at most " + std::to_string(kMaxMatEntries) + " entries in all the variables of a file");
+    entries_ += static_cast<std::size_t>(entries);
+    return var_name;
+  }
+
+  const std::string& bytes_;
+  std::string path_;
+  std::size_t entries_ = 0;
+  std::size_t inflated_bytes_ = 0;
+};
+
 void write_var(mat_t* mat, matvar_t* v, const std::string& path, const std::string& name) {
   if (v == nullptr) throw InputError(path + ": cannot create variable '" + name + "'");
   VarHandle hold(v);
@@ -130,13 +437,21 @@ const MatArray& MatContents::array(const std::string& name, const std::string& f
 }
 
 MatContents read_mat_file(const std::string& path) {
+  // Refuses a missing path, a folder or device and an oversized file, and records the read.
+  const std::string bytes = read_input_file(path);
+  const std::vector<std::string> names = MatScanner(bytes, path).scan();
   MatHandle mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
   if (!mat) throw InputError(path + ": cannot open as a MATLAB .mat file");
   MatContents out;
-  while (true) {
+  std::size_t count = 0;
+  while (count < names.size()) {
     VarHandle v(Mat_VarReadNext(mat.get()));
-    if (!v) break;
-    const std::string name = v->name ? v->name : "";
+    // matio ends the list at a variable it cannot read: that would drop it silently.
+    const std::string name = v && v->name ? v->name : "";
+    if (!v || name != names[count])
+      throw InputError(path, names[count], "a variable matio cannot read",
+                       "a readable MATLAB v5 variable (the file is corrupt or changed while read)");
+    ++count;
     if (v->class_type == MAT_C_CHAR) {
       out.strings[name] = read_char_matrix(v.get(), path, name);
     } else if (v->class_type == MAT_C_CELL) {

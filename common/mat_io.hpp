@@ -31,6 +31,15 @@ struct MatArray {
   static MatArray from_pages(const std::vector<Eigen::MatrixXd>& pages);
 };
 
+// Bounds of what one .mat file may hold. An uncompressed file within the input-file limit
+// (common/input_file.hpp, 256 MB) holds at most 2^25 doubles; a compressed variable, or one
+// stored in a narrower type (MATLAB saves integer-valued doubles as bytes), could claim far more
+// memory than the file's size, so every file is held to that: at most kMaxMatEntries array
+// entries and characters over all its variables, and at most kMaxMatInflatedBytes of data once
+// its compressed variables are inflated.
+inline constexpr std::size_t kMaxMatEntries = std::size_t{1} << 25;
+inline constexpr std::size_t kMaxMatInflatedBytes = std::size_t{256} << 20;
+
 // The variables of one .mat file: numeric arrays and string lists, by name.
 struct MatContents {
   std::map<std::string, MatArray> arrays;
@@ -45,7 +54,11 @@ struct MatContents {
 // Reads every double array (real, rank 2 or 3) and every string list (cell array of char
 // vectors, or a char matrix whose rows are the strings, trailing blanks removed). Other
 // variables (structs, integers, complex, sparse) are an InputError naming the variable, so a
-// file cannot be half-understood silently. An unreadable file is an InputError.
+// file cannot be half-understood silently. The file goes through read_input_file first (a
+// regular file within the input-file limit, recorded for resume fingerprints), and its structure
+// is checked against its bytes before matio reads it: a truncated or corrupt file, a header whose
+// dimensions do not match its data, a repeated variable name or more than kMaxMatEntries entries
+// is an InputError naming the file and the variable, before anything is allocated for it.
 MatContents read_mat_file(const std::string& path);
 
 // Writes a MATLAB v5 file through a temporary file renamed into place.

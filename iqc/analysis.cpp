@@ -34,10 +34,17 @@ std::vector<double> centre(const std::vector<ParameterSpec>& box) {
 
 // The nominal gain (no uncertainty, w = 0): exact Gramian value for the Euclidean metric, the
 // lower end of a tight bisection for the L2 metric (a value known infeasible, so a lower bound).
-double nominal_lower_bound(const AnalysisProblem& p, long& solves) {
+// A Gramian integration that fails (an overflow on the horizon) gives no gain: 0, with the reason
+// in `failure`, rather than the gain of the part of the horizon it reached.
+double nominal_lower_bound(const AnalysisProblem& p, long& solves, std::string* failure = nullptr) {
   const ChannelSelection ch = disturbance_channels(p);
-  if (p.metric == Metric::kL2ToEuclidean)
-    return nominal_gain_euclidean(p.plant, ch, p.horizon, p.settings.gramian).gamma;
+  if (p.metric == Metric::kL2ToEuclidean) {
+    const NominalGain g = nominal_gain_euclidean(p.plant, ch, p.horizon, p.settings.gramian);
+    if (g.gramian.ok && std::isfinite(g.gamma)) return g.gamma;
+    if (failure != nullptr)
+      *failure = g.gramian.reason.empty() ? "a non-finite gain" : g.gramian.reason;
+    return 0.0;
+  }
   const LtvSystem G = nominal_part(p).plant;
   const ExtendedSizes sz{0, ch.input_count, 0, ch.output_count};
   BisectionOptions bo = p.settings.bisection;
@@ -196,7 +203,7 @@ AnalysisResult analyse(const AnalysisProblem& p) {
       << out.restarts
       << " restart(s): the optimiser may have stopped in a poor valley, or the IQC "
          "relaxation (or a dynamic member) lies this far above the static members";
-    out.warning = w.str();
+    out.warning += (out.warning.empty() ? "" : "; ") + w.str();
   }
   out.seconds =
       seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -238,7 +245,11 @@ AnalysisResult analyse_once(const AnalysisProblem& p) {
   const auto start = std::chrono::steady_clock::now();
   AnalysisResult out;
   long solves = 0;
-  out.nominal_gamma = nominal_lower_bound(p, solves);
+  std::string gramian_failure;
+  out.nominal_gamma = nominal_lower_bound(p, solves, &gramian_failure);
+  if (!gramian_failure.empty())
+    out.warning = "the nominal gain could not be computed (Gramian: " + gramian_failure +
+                  "): nominal_gamma is 0 and the search has no lower bound";
   const double lower = p.uncertainty.contains_zero() ? out.nominal_gamma : 0.0;
   const double guess = std::max(out.nominal_gamma, 1e-12) * 2.0;
 
@@ -261,9 +272,15 @@ AnalysisResult analyse_once(const AnalysisProblem& p) {
   lshade_rde.ode.rel_tol = std::max(p.settings.lshade_rel_tol, member_rde.ode.rel_tol);
   const ExtendedSizes sz = sizes_of(p);
   const BisectionOptions& search = p.settings.bisection;
+  // Set when the first member (evaluated alone, before any other) found no feasible gamma because
+  // its solve reached riccati.max_steps: every other member would spend the same steps for the
+  // same outcome, so they are skipped and the final search reports the reason. Set before the
+  // parallel evaluations, so the result does not depend on the thread count.
+  std::atomic<bool> step_limited{false};
   const LazyObjective objective = [&](const std::vector<double>& theta, const LazyValue& parent) {
     const double member_tol = search.rel_tol;
     LazyValue v;
+    if (step_limited.load()) return v;
     const Eigen::MatrixXd M = p.uncertainty.matrix(theta);
     auto test = [&](double g) { return solve_rde(H, sz, M, g, p.metric, p.horizon, lshade_rde); };
     SearchStart from;
@@ -290,6 +307,8 @@ AnalysisResult analyse_once(const AnalysisProblem& p) {
       v.value = r.gamma;
       v.beats = true;
       v.aux = std::isfinite(r.margin_slope) ? r.margin_slope : parent.aux;
+    } else if (!parent.beats && r.last_infeasible.status == RdeStatus::kStepLimit) {
+      step_limited.store(true);
     }
     return v;
   };
@@ -416,14 +435,26 @@ AnalysisResult analyse_once(const AnalysisProblem& p) {
   if (final_r.feasible) {
     out.gamma = final_r.gamma;
     out.bound = out.gamma * p.disturbance_norm;
+    if (final_r.last_infeasible.status == RdeStatus::kStepLimit) {
+      // Still a guaranteed bound, but not resolved to final_rel_tol: say so.
+      std::ostringstream w;
+      w.precision(6);
+      w << "the final search stopped at a solve that reached riccati.max_steps: the bound is "
+           "verified, but gamma* is only known to lie above "
+        << final_r.gamma_lower;
+      out.warning += (out.warning.empty() ? "" : "; ") + w.str();
+    }
   } else {
     out.reason = final_r.last_infeasible.reason.empty()
                      ? std::string("no feasible gamma below the search limit")
                      : final_r.last_infeasible.reason;
-    std::ostringstream s;
-    s.precision(6);
-    s << " (at gamma = " << final_r.gamma_lower << ")";
-    out.reason += s.str();
+    // A solve stopped by its step limit decided nothing: no gamma to name for it.
+    if (final_r.last_infeasible.status != RdeStatus::kStepLimit) {
+      std::ostringstream s;
+      s.precision(6);
+      s << " (at gamma = " << final_r.gamma_lower << ")";
+      out.reason += s.str();
+    }
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
@@ -639,10 +670,16 @@ std::vector<double> parse_range(const std::string& text, const std::string& what
       throw InputError(what, "", text, "START:STEP:STOP with numbers");
     }
   }
-  if (parts.size() != 3 || !(parts[1] > 0.0) || parts[2] < parts[0])
+  if (parts.size() != 3 || !std::all_of(parts.begin(), parts.end(), [](double v) { return std::isfinite(v); }))
+    throw InputError(what, "", text, "START:STEP:STOP with three finite numbers");
+  if (!(parts[1] > 0.0) || parts[2] < parts[0])
     throw InputError(what, "", text, "START:STEP:STOP with STEP > 0 and STOP >= START");
+  const double count = std::floor((parts[2] - parts[0]) / parts[1] + 1e-9) + 1.0;
+  if (count > static_cast<double>(kMaxSweepPoints))
+    throw InputError(what, "", text,
+                     "at most " + std::to_string(kMaxSweepPoints) + " points (STOP - START) / STEP + 1");
   std::vector<double> out;
-  const auto n = static_cast<long>(std::floor((parts[2] - parts[0]) / parts[1] + 1e-9));
+  const auto n = static_cast<long>(count) - 1;
   for (long i = 0; i <= n; ++i) out.push_back(parts[0] + static_cast<double>(i) * parts[1]);
   return out;
 }

@@ -134,6 +134,11 @@ Signal worst_case_disturbance(const AnalysisProblem& problem, const AnalysisResu
 
 nlohmann::json to_json(const AnalysisResult& result, const AnalysisProblem& problem);
 
+// A sweep has at most this many points (each one is a full analysis).
+inline constexpr int kMaxSweepPoints = 1000;
+
+// "START:STEP:STOP" with finite numbers, STEP > 0, STOP >= START and at most kMaxSweepPoints
+// points; anything else is an InputError naming `what`.
 std::vector<double> parse_range(const std::string& text, const std::string& what);
 
 }  // namespace hale::iqc

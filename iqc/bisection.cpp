@@ -128,6 +128,13 @@ BisectionResult search_gamma(const FeasibilityTest& test, const SearchStart& sta
         remember(g, r.margin);
         break;
       }
+      // A solve stopped by its step limit shows nothing about g, and the step count follows the
+      // dynamics of the system, not gamma: a larger gamma would reach the limit as well, each
+      // time at its full cost. The search ends there without a feasible gamma.
+      if (r.status == RdeStatus::kStepLimit) {
+        out.last_infeasible = std::move(r);
+        return out;
+      }
       out.gamma_lower = g;
       remember_below(g, r);
       out.last_infeasible = std::move(r);
@@ -176,6 +183,11 @@ BisectionResult search_gamma(const FeasibilityTest& test, const SearchStart& sta
     }
     if (!(g > lo && g < hi)) g = lo > 0.0 ? std::sqrt(lo * hi) : 0.5 * hi;
     RdeResult r = run(g);
+    if (r.status == RdeStatus::kStepLimit) {
+      // Undecided at g: hi stays the smallest gamma verified, the bracket as far as it got.
+      out.last_infeasible = std::move(r);
+      break;
+    }
     if (r.feasible()) {
       hi = g;
       hi_margin = r.margin;

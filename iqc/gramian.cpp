@@ -97,7 +97,9 @@ Eigen::VectorXd reachable_state_scales(const LtvSystem& G, const Horizon& horizo
   Eigen::VectorXd largest;
   MatrixOdeOptions opt = options;
   opt.abs_tol_matrix.resize(0, 0);
-  integrate_gramian(G, {0, static_cast<int>(G.nu()), 0, 0}, horizon, opt, W, largest);
+  // Sizes for the tolerances only: after a failed integration (step limit) the sizes reached so
+  // far serve, and the analysis that uses them meets the same limit and reports it.
+  (void)integrate_gramian(G, {0, static_cast<int>(G.nu()), 0, 0}, horizon, opt, W, largest);
   return state_sizes(largest);
 }
 

@@ -123,7 +123,9 @@ LshadeResult lshade_minimize(const LazyObjective& objective, const std::vector<P
   };
 
   int stalled = 0;  // generations without an improvement of the best above the resolution
-  while (D > 0 && result.evaluations < max_nfe && pop.size() >= 2) {
+  // Mutation draws r1 != i and r2 != i, r1: with fewer than 3 members (and an empty archive) no r2
+  // exists and its draw would never end. The problem file keeps np_min >= 4.
+  while (D > 0 && result.evaluations < max_nfe && pop.size() >= 3) {
     if (opt.stall_generations > 0 && stalled >= opt.stall_generations) break;
     const double best_before = pop[best_index()].f;
     const std::size_t np = pop.size();

@@ -235,8 +235,12 @@ MatrixOdeResult integrate_matrix_ode(MatrixOde& ode, double t_start, double t_en
     as_matrix(y.get(), w.n) = P;
   }
   std::unique_ptr<void, CvodeFree> mem(CVodeCreate(CV_BDF, ctx.ctx));
+  if (!mem || CVodeInit(mem.get(), rhs_fn, t_start, y.get()) != CV_SUCCESS) {
+    result.outcome = MatrixOdeOutcome::kSolverFailed;
+    result.reason = "CVODE: the integrator could not be set up (out of memory?)";
+    return result;
+  }
   CVodeSetErrHandlerFn(mem.get(), silent_error_handler, nullptr);
-  CVodeInit(mem.get(), rhs_fn, t_start, y.get());
   std::unique_ptr<_generic_N_Vector, VectorFree> abs_tol;
   if (options.abs_tol_matrix.size() > 0) {
     abs_tol.reset(N_VClone(y.get()));
@@ -269,7 +273,17 @@ MatrixOdeResult integrate_matrix_ode(MatrixOde& ode, double t_start, double t_en
 
   double t = t_start;
   const double direction = t_end > t_start ? 1.0 : -1.0;
+  // CVODE's own step limit counts the steps of one call, and each call here takes one step: the
+  // limit on the whole integration is counted here, so every integration ends with a reason.
+  long steps_taken = 0;
   while (direction * (t_end - t) > 0.0) {
+    if (++steps_taken > options.max_steps) {
+      result.outcome = MatrixOdeOutcome::kStepLimit;
+      result.reason = "step limit of " + std::to_string(options.max_steps) +
+                      " steps (riccati.max_steps) reached before t = " + std::to_string(t_end);
+      result.t = t;
+      break;
+    }
     const int flag = CVode(mem.get(), t_end, y.get(), &t, CV_ONE_STEP);
     if (flag < 0) {
       result.t = t;

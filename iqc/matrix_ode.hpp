@@ -45,7 +45,8 @@ struct MatrixOdeStats {
   long jac_products = 0;
 };
 
-enum class MatrixOdeOutcome { kReachedEnd, kStoppedByObserver, kRhsFailed, kSolverFailed };
+// kStepLimit: options.max_steps steps taken before t_end (reason says where).
+enum class MatrixOdeOutcome { kReachedEnd, kStoppedByObserver, kRhsFailed, kSolverFailed, kStepLimit };
 
 struct MatrixOdeResult {
   MatrixOdeOutcome outcome = MatrixOdeOutcome::kReachedEnd;

@@ -22,6 +22,8 @@ std::string to_string(RdeStatus status) {
       return "finite_escape";
     case RdeStatus::kSolverFailure:
       return "solver_failure";
+    case RdeStatus::kStepLimit:
+      return "step_limit";
   }
   return "unknown";
 }
@@ -127,6 +129,13 @@ RdeResult solve_rde(const LtvSystem& H, const ExtendedSizes& sizes, const Eigen:
   const auto n = H.nx();
   const double t0 = horizon.t0_s;
   const double tf = horizon.tf_s;
+  if (options.ode.linear_solver == LinearSolverKind::kDense && n > kMaxDenseStates) {
+    result.status = RdeStatus::kSolverFailure;
+    result.time_s = tf;
+    result.reason = "the dense linear solver is limited to " + std::to_string(kMaxDenseStates) +
+                    " states (" + std::to_string(n) + " here; its Newton matrix has n^4 entries)";
+    return result;
+  }
   RiccatiOde ode(H, sizes, M, gamma, metric);
 
   // R < 0 on the horizon: at every grid point inside it, at both ends and at interval midpoints
@@ -189,6 +198,8 @@ RdeResult solve_rde(const LtvSystem& H, const ExtendedSizes& sizes, const Eigen:
     result.trajectory.t_s.push_back(tf);
     result.trajectory.P.push_back(P);
   }
+  // integrate_matrix_ode bounds the whole solve by riccati.max_steps (a stiff or fast-oscillating
+  // system could otherwise integrate for hours).
   auto observer = [&](double t, const Eigen::MatrixXd& Pt) {
     if (options.keep_trajectory) {
       result.trajectory.t_s.push_back(t);
@@ -211,6 +222,14 @@ RdeResult solve_rde(const LtvSystem& H, const ExtendedSizes& sizes, const Eigen:
       if (top > 0.0 && std::isfinite(top)) result.margin = 1.0 / top;
       break;
     }
+    case MatrixOdeOutcome::kStepLimit:
+      result.status = RdeStatus::kStepLimit;
+      result.reason = at_time("step limit of " + std::to_string(options.ode.max_steps) +
+                                  " steps (riccati.max_steps) reached",
+                              r.t) +
+                      " (treated as infeasible; the system needs more steps on this horizon: "
+                      "raise riccati.max_steps, or it is too stiff or oscillates too fast)";
+      break;
     case MatrixOdeOutcome::kStoppedByObserver:
       result.status = RdeStatus::kFiniteEscape;
       result.reason = at_time("finite escape of the Riccati solution", r.t);

@@ -39,11 +39,24 @@ struct ExtendedSizes {
   int ne = 0;  // performance outputs
 };
 
-enum class RdeStatus { kFeasible, kRNotNegativeDefinite, kFiniteEscape, kSolverFailure };
+// kStepLimit: the solve reached RdeOptions::ode.max_steps, which decides nothing about gamma (it
+// counts as infeasible, so a bound stays guaranteed) and says that any gamma needs as many steps.
+enum class RdeStatus {
+  kFeasible,
+  kRNotNegativeDefinite,
+  kFiniteEscape,
+  kSolverFailure,
+  kStepLimit
+};
 
 std::string to_string(RdeStatus status);
 
+// The dense linear solver (LinearSolverKind::kDense) factors the n^2-by-n^2 Newton matrix: at most
+// this many states (50: 6.25 million entries, 50 MB); beyond it a solve fails with the reason.
+inline constexpr long kMaxDenseStates = 50;
+
 struct RdeOptions {
+  // ode.max_steps bounds the steps of the whole solve (exceeded: kStepLimit with the reason).
   MatrixOdeOptions ode;
   // P is measured in the scaled form r_i r_j P_ij, with r the reachable sizes of the states
   // (gramian.hpp, reachable_state_scales), against two scales that do not depend on the units of

@@ -61,7 +61,10 @@ VectorOdeResult integrate_vector_ode(const VectorOdeFunctions& f, const Eigen::V
   CVodeInit(mem, rhs_fn, times.front(), y);
   CVodeSStolerances(mem, rel_tol, abs_tol);
   CVodeSetUserData(mem, &d);
-  CVodeSetMaxNumSteps(mem, 1000000);
+  // One budget for the whole integration (CVODE's counts the steps of one call, and there is a
+  // call per output time): no adjoint or worst-case signal of this engine needs more.
+  constexpr long kMaxTotalSteps = 1000000;
+  CVodeSetMaxNumSteps(mem, kMaxTotalSteps);
   CVodeSetLinearSolver(mem, ls, A);
   CVodeSetJacFn(mem, jac_fn);
   CVodeSetStopTime(mem, times.back());
@@ -78,6 +81,14 @@ VectorOdeResult integrate_vector_ode(const VectorOdeFunctions& f, const Eigen::V
       break;
     }
     out.states.emplace_back(Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(y), d.n));
+    long steps = 0;
+    CVodeGetNumSteps(mem, &steps);
+    if (steps > kMaxTotalSteps && i + 1 < times.size()) {
+      out.ok = false;
+      out.reason = "CVODE: step budget of " + std::to_string(kMaxTotalSteps) +
+                   " steps spent at t = " + std::to_string(t);
+      break;
+    }
   }
   CVodeFree(&mem);
   SUNLinSolFree(ls);
