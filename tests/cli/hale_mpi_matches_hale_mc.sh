@@ -32,5 +32,5 @@ set +e
 code=$?
 set -e
 test "$code" -eq 2 || { echo "bad input: exit $code, expected 2" >&2; cat "$work/bad.log" >&2; exit 1; }
-grep -q -- "--runs: got '0'" "$work/bad.log"
+grep -q -- "'--runs': got '0'" "$work/bad.log"
 echo "hale-mpi (2 ranks) and hale mc files identical, MPI resume identical, bad input exit 2"

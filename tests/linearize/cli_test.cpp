@@ -61,7 +61,7 @@ void expect_bad(const std::string& args, std::initializer_list<const char*> frag
 
 TEST(LinearizeCli, BadInputNamesTheOptionAndExits2) {
   const std::string out = temp("bad");
-  expect_bad("linearize " + kTakeoff + " --out " + out + " --order -1", {"order", "-1", ">= 0"});
+  expect_bad("linearize " + kTakeoff + " --out " + out + " --order -1", {"order", "-1", "[0, 1000]"});
   expect_bad("linearize " + kTakeoff + " --out " + out + " --grid-s 0.03",
              {"0.03", "whole number"});
   expect_bad("linearize " + kTakeoff + " --out " + out + " --bound 1.5", {"bound", "0 < b < 1"});
