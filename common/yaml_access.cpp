@@ -237,6 +237,32 @@ double YamlMap::positive(const std::string& key, double fallback) const {
   return has(key) ? positive(key) : fallback;
 }
 
+double YamlMap::positive_at_most(const std::string& key, double hi) const {
+  const double v = number(key);
+  if (!(v > 0.0 && v <= hi)) {
+    std::ostringstream e;
+    e << "a number in (0, " << hi << "] (> 0 and at most " << hi << ")";
+    fail(key, describe(node_[key]), e.str());
+  }
+  return v;
+}
+
+double YamlMap::positive_at_most(const std::string& key, double hi, double fallback) const {
+  return has(key) ? positive_at_most(key, hi) : fallback;
+}
+
+int YamlMap::integer_in(const std::string& key, int lo, int hi) const {
+  const int v = integer(key);
+  if (v < lo || v > hi)
+    fail(key, std::to_string(v),
+         "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return v;
+}
+
+int YamlMap::integer_in(const std::string& key, int lo, int hi, int fallback) const {
+  return has(key) ? integer_in(key, lo, hi) : fallback;
+}
+
 int YamlMap::integer(const std::string& key) const {
   const YAML::Node n = required(key);
   try {

@@ -57,8 +57,14 @@ public:
                                  double fallback) const;
   [[nodiscard]] double positive(const std::string& key) const;
   [[nodiscard]] double positive(const std::string& key, double fallback) const;
+  // A number in (0, hi]: the message states the range (and "> 0").
+  [[nodiscard]] double positive_at_most(const std::string& key, double hi) const;
+  [[nodiscard]] double positive_at_most(const std::string& key, double hi, double fallback) const;
   [[nodiscard]] int integer(const std::string& key) const;
   [[nodiscard]] int integer(const std::string& key, int fallback) const;
+  // An integer in [lo, hi].
+  [[nodiscard]] int integer_in(const std::string& key, int lo, int hi) const;
+  [[nodiscard]] int integer_in(const std::string& key, int lo, int hi, int fallback) const;
   [[nodiscard]] bool flag(const std::string& key) const;
   [[nodiscard]] bool flag(const std::string& key, bool fallback) const;
   [[nodiscard]] std::string text(const std::string& key) const;

@@ -29,17 +29,6 @@ std::string text_of(double v) {
   return s.str();
 }
 
-// A required number in (0, hi]; the message names the range.
-double positive_at_most(const YamlMap& m, const std::string& key, double hi) {
-  const double v = m.number(key);
-  if (!(v > 0.0 && v <= hi)) {
-    std::ostringstream e;
-    e << "a number in (0, " << hi << "] (> 0 and at most " << hi << ")";
-    m.fail(key, m.text(key), e.str());
-  }
-  return v;
-}
-
 // {min_deg, max_deg, rate_max_degps} of a surface, converted to rad.
 CommandLimits read_surface(const YamlMap& m) {
   m.allow_only({"min_deg", "max_deg", "rate_max_degps"});
@@ -47,7 +36,7 @@ CommandLimits read_surface(const YamlMap& m) {
   c.min = m.number_in("min_deg", -90.0, 0.0) * kRadPerDeg;
   c.max = m.number_in("max_deg", 0.0, 90.0) * kRadPerDeg;
   if (!(c.max > c.min)) m.fail("max_deg", text_of(c.max / kRadPerDeg), "a value above min_deg");
-  c.rate_max_per_s = positive_at_most(m, "rate_max_degps", kMaxSurfaceRateDegps) * kRadPerDeg;
+  c.rate_max_per_s = m.positive_at_most("rate_max_degps", kMaxSurfaceRateDegps) * kRadPerDeg;
   return c;
 }
 
@@ -57,7 +46,7 @@ CommandLimits read_throttle(const YamlMap& m) {
   c.min = m.number_in("min", 0.0, 1.0);
   c.max = m.number_in("max", 0.0, 1.0);
   if (!(c.max > c.min)) m.fail("max", text_of(c.max), "a value above min");
-  c.rate_max_per_s = positive_at_most(m, "rate_max_per_s", kMaxThrottleRatePerS);
+  c.rate_max_per_s = m.positive_at_most("rate_max_per_s", kMaxThrottleRatePerS);
   return c;
 }
 
@@ -101,7 +90,7 @@ ControlLaws load_control_laws(const YamlMap& root) {
   const auto transition = root.map("transition");
   transition.allow_only({"fade_time_constant_s"});
   laws.fade_time_constant_s =
-      positive_at_most(transition, "fade_time_constant_s", kMaxTimeConstantS);
+      transition.positive_at_most("fade_time_constant_s", kMaxTimeConstantS);
 
   const auto surfaces = root.map("surfaces");
   surfaces.allow_only({"elevator", "aileron", "rudder", "throttle"});
@@ -124,7 +113,7 @@ ControlLaws load_control_laws(const YamlMap& root) {
   laws.pitch.k_theta_i_per_s = gain(pitch, "k_theta_i_per_s");
   laws.pitch.k_q_s = gain(pitch, "k_q_s");
   laws.pitch.integrator_limit_rad =
-      positive_at_most(pitch, "integrator_limit_deg", kMaxIntegratorLimitDeg) * kRadPerDeg;
+      pitch.positive_at_most("integrator_limit_deg", kMaxIntegratorLimitDeg) * kRadPerDeg;
   {
     const auto tc = pitch.map("theta_cmd");
     tc.allow_only({"min_deg", "max_deg", "rate_max_degps"});
@@ -133,7 +122,7 @@ ControlLaws load_control_laws(const YamlMap& root) {
     if (!(laws.pitch.theta_cmd.max > laws.pitch.theta_cmd.min))
       tc.fail("max_deg", text_of(laws.pitch.theta_cmd.max / kRadPerDeg), "a value above min_deg");
     laws.pitch.theta_cmd.rate_max_per_s =
-        positive_at_most(tc, "rate_max_degps", kMaxCommandRateDegps) * kRadPerDeg;
+        tc.positive_at_most("rate_max_degps", kMaxCommandRateDegps) * kRadPerDeg;
   }
 
   const auto speed = root.map("speed");
@@ -142,9 +131,9 @@ ControlLaws load_control_laws(const YamlMap& root) {
   laws.speed.k_v_rad_per_mps = gain(speed, "k_v_rad_per_mps");
   laws.speed.k_v_i_rad_per_m = gain(speed, "k_v_i_rad_per_m");
   laws.speed.integrator_limit_rad =
-      positive_at_most(speed, "integrator_limit_deg", kMaxIntegratorLimitDeg) * kRadPerDeg;
+      speed.positive_at_most("integrator_limit_deg", kMaxIntegratorLimitDeg) * kRadPerDeg;
   laws.speed.veas_ref_rate_max_mps2 =
-      positive_at_most(speed, "veas_ref_rate_max_mps2", kMaxReferenceRateMps2);
+      speed.positive_at_most("veas_ref_rate_max_mps2", kMaxReferenceRateMps2);
 
   const auto climb = root.map("climb");
   climb.allow_only(
@@ -153,7 +142,7 @@ ControlLaws load_control_laws(const YamlMap& root) {
   laws.climb.k_hdot_i_per_m = gain(climb, "k_hdot_i_per_m");
   laws.climb.k_theta_rad_per_mps = gain(climb, "k_theta_rad_per_mps");
   laws.climb.climb_rate_ref_rate_max_mps2 =
-      positive_at_most(climb, "climb_rate_ref_rate_max_mps2", kMaxReferenceRateMps2);
+      climb.positive_at_most("climb_rate_ref_rate_max_mps2", kMaxReferenceRateMps2);
 
   const auto roll = root.map("roll");
   roll.allow_only({"k_phi", "k_phi_i_per_s", "k_p_s", "integrator_limit_deg", "phi_cmd"});
@@ -161,14 +150,14 @@ ControlLaws load_control_laws(const YamlMap& root) {
   laws.roll.k_phi_i_per_s = gain(roll, "k_phi_i_per_s");
   laws.roll.k_p_s = gain(roll, "k_p_s");
   laws.roll.integrator_limit_rad =
-      positive_at_most(roll, "integrator_limit_deg", kMaxIntegratorLimitDeg) * kRadPerDeg;
+      roll.positive_at_most("integrator_limit_deg", kMaxIntegratorLimitDeg) * kRadPerDeg;
   {
     const auto pc = roll.map("phi_cmd");
     pc.allow_only({"max_deg", "rate_max_degps"});
     laws.roll.phi_cmd.max = pc.number_in("max_deg", 0.0, 60.0) * kRadPerDeg;
     laws.roll.phi_cmd.min = -laws.roll.phi_cmd.max;
     laws.roll.phi_cmd.rate_max_per_s =
-        positive_at_most(pc, "rate_max_degps", kMaxCommandRateDegps) * kRadPerDeg;
+        pc.positive_at_most("rate_max_degps", kMaxCommandRateDegps) * kRadPerDeg;
   }
 
   const auto yaw = root.map("yaw_damper");

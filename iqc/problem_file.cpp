@@ -185,25 +185,6 @@ void validate_horizon(const AnalysisProblem& p, const std::string& file) {
 
 namespace {
 
-// Every value of a problem file has a range (docs/iqc-problem-format.md): these read a key with
-// its range, or return the fallback when the key is absent.
-int integer_in(const YamlMap& m, const std::string& key, int lo, int hi, int fallback) {
-  if (!m.has(key)) return fallback;
-  const int v = m.integer(key);
-  if (v < lo || v > hi)
-    m.fail(key, std::to_string(v),
-           "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  return v;
-}
-
-// A number in (0, hi].
-double positive_at_most(const YamlMap& m, const std::string& key, double hi, double fallback) {
-  if (!m.has(key)) return fallback;
-  const double v = m.number(key);
-  if (!(v > 0.0 && v <= hi)) m.fail(key, num(v), "a number in (0, " + num(hi) + "]");
-  return v;
-}
-
 // Optimiser limits: the population and the evaluation budget set the memory and the work of the
 // search (each evaluation is at least one Riccati solve).
 constexpr int kMaxNpPerDim = 1000;
@@ -231,7 +212,7 @@ void read_riccati(const YamlMap& r, AnalysisSettings& s) {
   s.rde.escape_ratio = r.number_in("escape_ratio", 1e2, 1e12, s.rde.escape_ratio);
   s.member_escape_ratio = r.number_in("member_escape_ratio", 1e2, 1e12, s.member_escape_ratio);
   s.rde.ode.max_steps =
-      integer_in(r, "max_steps", 1, kMaxRiccatiSteps, static_cast<int>(s.rde.ode.max_steps));
+      r.integer_in("max_steps", 1, kMaxRiccatiSteps, static_cast<int>(s.rde.ode.max_steps));
   const std::string solver =
       r.choice("linear_solver", {"newton_lyapunov", "krylov_lyapunov", "dense"}, "newton_lyapunov");
   s.rde.ode.linear_solver = solver == "dense"             ? LinearSolverKind::kDense
@@ -255,25 +236,25 @@ void read_optimizer(const YamlMap& o, AnalysisSettings& s, PdParameterisation& p
                 "lower_bound_samples", "restart_gap", "restarts"});
   LshadeOptions& l = s.optimizer;  // its defaults are the defaults of the keys
   l.seed = static_cast<std::uint64_t>(
-      integer_in(o, "seed", 0, std::numeric_limits<int>::max(), static_cast<int>(l.seed)));
+      o.integer_in("seed", 0, std::numeric_limits<int>::max(), static_cast<int>(l.seed)));
   // Absent: 5 NP_init (LshadeOptions::max_evaluations = 0); a given budget is at least one.
-  l.max_evaluations = integer_in(o, "max_evaluations", 1, kMaxEvaluations, l.max_evaluations);
-  l.np_init_per_dim = integer_in(o, "np_init_per_dim", 1, kMaxNpPerDim, l.np_init_per_dim);
-  l.np_min = integer_in(o, "np_min", 4, kMaxNpMin, l.np_min);
-  l.p_best = positive_at_most(o, "p_best", 1.0, l.p_best);
-  l.memory_size = integer_in(o, "memory_size", 1, kMaxMemorySize, l.memory_size);
+  l.max_evaluations = o.integer_in("max_evaluations", 1, kMaxEvaluations, l.max_evaluations);
+  l.np_init_per_dim = o.integer_in("np_init_per_dim", 1, kMaxNpPerDim, l.np_init_per_dim);
+  l.np_min = o.integer_in("np_min", 4, kMaxNpMin, l.np_min);
+  l.p_best = o.positive_at_most("p_best", 1.0, l.p_best);
+  l.memory_size = o.integer_in("memory_size", 1, kMaxMemorySize, l.memory_size);
   l.archive_rate = o.number_in("archive_rate", 0.0, 10.0, l.archive_rate);
   l.stop_relative_spread = o.number_in("stop_relative_spread", 0.0, 1.0, l.stop_relative_spread);
-  l.threads = integer_in(o, "threads", 0, kMaxThreadsOption, l.threads);
-  l.stall_generations = integer_in(o, "stall_generations", 0, kMaxGenerations, l.stall_generations);
+  l.threads = o.integer_in("threads", 0, kMaxThreadsOption, l.threads);
+  l.stall_generations = o.integer_in("stall_generations", 0, kMaxGenerations, l.stall_generations);
   l.seeded_stall_generations =
-      integer_in(o, "seeded_stall_generations", 0, kMaxGenerations, l.seeded_stall_generations);
-  l.init_batch = integer_in(o, "init_batch", 1, kMaxInitBatch, l.init_batch);
+      o.integer_in("seeded_stall_generations", 0, kMaxGenerations, l.seeded_stall_generations);
+  l.init_batch = o.integer_in("init_batch", 1, kMaxInitBatch, l.init_batch);
   s.polish = o.flag("polish", s.polish);
   s.lower_bound_samples =
-      integer_in(o, "lower_bound_samples", 0, kMaxLowerBoundSamples, s.lower_bound_samples);
+      o.integer_in("lower_bound_samples", 0, kMaxLowerBoundSamples, s.lower_bound_samples);
   s.restart_gap = o.number_in("restart_gap", 0.0, 1e6, s.restart_gap);
-  s.restarts = integer_in(o, "restarts", 0, kMaxRestarts, s.restarts);
+  s.restarts = o.integer_in("restarts", 0, kMaxRestarts, s.restarts);
   if (o.has("log10_range")) {
     const auto r = o.numbers("log10_range");
     const std::string range = "[-" + num(kMaxLog10Range) + ", " + num(kMaxLog10Range) + "]";
@@ -318,7 +299,7 @@ LoadedProblem load_problem(const std::string& path, const Overrides& overrides) 
   p.metric = top.choice("metric", {"l2_to_euclidean", "l2_to_l2"}, "l2_to_euclidean") == "l2_to_l2"
                  ? Metric::kL2ToL2
                  : Metric::kL2ToEuclidean;
-  p.disturbance_norm = positive_at_most(top, "disturbance_norm", kMaxDisturbanceNorm, 1.0);
+  p.disturbance_norm = top.positive_at_most("disturbance_norm", kMaxDisturbanceNorm, 1.0);
 
   AnalysisSettings& s = p.settings;
   // The members' bisection tolerance is 1e-3 whether or not the file has a `bisection` map
@@ -333,7 +314,7 @@ LoadedProblem load_problem(const std::string& path, const Overrides& overrides) 
   if (top.has("worst_case")) {
     const YamlMap w = top.map("worst_case");
     w.allow_only({"samples"});
-    s.worst_case_samples = integer_in(w, "samples", 2, kMaxWorstCaseSamples, s.worst_case_samples);
+    s.worst_case_samples = w.integer_in("samples", 2, kMaxWorstCaseSamples, s.worst_case_samples);
     // The signal holds one value per sample and disturbance channel.
     if (static_cast<std::size_t>(s.worst_case_samples) * static_cast<std::size_t>(p.nd()) >
         kMaxMatEntries)
@@ -391,7 +372,7 @@ LoadedProblem load_problem(const std::string& path, const Overrides& overrides) 
             u.choice("basis", {"all_pass", "low_pass"}, "all_pass") == "low_pass"
                 ? BasisKind::kLowPass
                 : BasisKind::kAllPass;
-        const int nu = integer_in(u, "nu", 0, 6, 1);
+        const int nu = u.integer_in("nu", 0, 6, 1);
         // The pole of the basis, rad/s: stable, and within the time scales a multiplier can
         // resolve on a horizon (faster poles only add stiff filter states, slower ones make the
         // basis functions indistinguishable from constants).
@@ -402,7 +383,7 @@ LoadedProblem load_problem(const std::string& path, const Overrides& overrides) 
           });
         } else {
           if (nv_k != nw_k) u.fail("size", "", "nv = nw for a static real parameter");
-          const double g_max = positive_at_most(u, "g_max", kMaxGMax, 2.0);
+          const double g_max = u.positive_at_most("g_max", kMaxGMax, 2.0);
           makers.push_back([=](const PdParameterisation& q) {
             return make_static_real_block(nv_k, b, basis, nu, rho, q, g_max);
           });

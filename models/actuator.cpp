@@ -13,16 +13,6 @@ constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 constexpr double kMaxNaturalFrequencyRadps = 1e4;
 constexpr double kMaxRateLimitDps = 1e4;
 
-// A required number in (0, hi]; the message names the range.
-double positive_at_most(const YamlMap& m, const std::string& key, double hi) {
-  const double v = m.number(key);
-  if (!(v > 0.0 && v <= hi)) {
-    std::ostringstream e;
-    e << "a number in (0, " << hi << "] (> 0 and at most " << hi << ")";
-    m.fail(key, m.text(key), e.str());
-  }
-  return v;
-}
 }  // namespace
 
 ActuatorParams load_actuator(const YamlMap& surface) {
@@ -30,7 +20,7 @@ ActuatorParams load_actuator(const YamlMap& surface) {
       {"natural_frequency_radps", "damping_ratio", "min_deg", "max_deg", "rate_limit_dps"});
   ActuatorParams p;
   p.natural_frequency_radps =
-      positive_at_most(surface, "natural_frequency_radps", kMaxNaturalFrequencyRadps);
+      surface.positive_at_most("natural_frequency_radps", kMaxNaturalFrequencyRadps);
   p.damping_ratio = surface.number_in("damping_ratio", 0.05, 5.0);
   const double min_deg = surface.number_in("min_deg", -180.0, 180.0);
   const double max_deg = surface.number_in("max_deg", -180.0, 180.0);
@@ -41,7 +31,7 @@ ActuatorParams load_actuator(const YamlMap& surface) {
   }
   p.min_rad = min_deg * kRadPerDeg;
   p.max_rad = max_deg * kRadPerDeg;
-  p.rate_limit_radps = positive_at_most(surface, "rate_limit_dps", kMaxRateLimitDps) * kRadPerDeg;
+  p.rate_limit_radps = surface.positive_at_most("rate_limit_dps", kMaxRateLimitDps) * kRadPerDeg;
   return p;
 }
 

@@ -24,17 +24,6 @@ constexpr double kMaxChordM = 100.0;
 constexpr double kMaxMassKg = 1e6;
 constexpr double kMaxInertiaKgm2 = 1e10;
 
-// A required number in (0, hi]; the message names the range.
-double positive_at_most(const YamlMap& m, const std::string& key, double hi) {
-  const double v = m.number(key);
-  if (!(v > 0.0 && v <= hi)) {
-    std::ostringstream e;
-    e << "a number in (0, " << hi << "] (> 0 and at most " << hi << ")";
-    m.fail(key, m.text(key), e.str());
-  }
-  return v;
-}
-
 // Keys of aircraft.yaml that name another data file; overrides "structure.x.y" go to that file.
 constexpr std::array<const char*, 4> kFileKeys = {"structure", "propulsion", "actuators", "sensors"};
 
@@ -90,15 +79,15 @@ RigidBodyMass read_mass(const YamlMap& top, const ModalModel& structure) {
     out.properties = structure.mass_properties();
   } else {
     m.allow_only({"mass_kg", "cg_m", "inertia_kgm2"});
-    out.properties.mass_kg = positive_at_most(m, "mass_kg", kMaxMassKg);
+    out.properties.mass_kg = m.positive_at_most("mass_kg", kMaxMassKg);
     out.properties.cg_b_m = vector3(m, "cg_m");
     const YamlMap in = m.map("inertia_kgm2");
     in.allow_only({"ixx", "iyy", "izz", "ixz"});
     const double ixz = in.number("ixz", 0.0);
     Eigen::Matrix3d inertia;
-    const double ixx = positive_at_most(in, "ixx", kMaxInertiaKgm2);
-    const double iyy = positive_at_most(in, "iyy", kMaxInertiaKgm2);
-    const double izz = positive_at_most(in, "izz", kMaxInertiaKgm2);
+    const double ixx = in.positive_at_most("ixx", kMaxInertiaKgm2);
+    const double iyy = in.positive_at_most("iyy", kMaxInertiaKgm2);
+    const double izz = in.positive_at_most("izz", kMaxInertiaKgm2);
     inertia << ixx, 0.0, -ixz, 0.0, iyy, 0.0, -ixz, 0.0, izz;
     out.properties.inertia_cg_kgm2 = inertia;
   }
@@ -312,9 +301,9 @@ std::shared_ptr<const Aircraft> load_aircraft(const std::string& path, const Ove
   ac->name = top.text("name");
   const YamlMap ref = top.map("reference");
   ref.allow_only({"area_m2", "span_m", "chord_m"});
-  ac->reference = {positive_at_most(ref, "area_m2", kMaxAreaM2),
-                   positive_at_most(ref, "span_m", kMaxSpanM),
-                   positive_at_most(ref, "chord_m", kMaxChordM)};
+  ac->reference = {ref.positive_at_most("area_m2", kMaxAreaM2),
+                   ref.positive_at_most("span_m", kMaxSpanM),
+                   ref.positive_at_most("chord_m", kMaxChordM)};
   ac->n_modes = ac->structure.mode_count();
 
   ac->mass = read_mass(top, ac->structure);

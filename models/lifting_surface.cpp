@@ -12,17 +12,6 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kMaxChordM = 100.0;  // a chord, in m
 
-// A required number in (0, hi]; the message names the range.
-double positive_at_most(const YamlMap& m, const std::string& key, double hi) {
-  const double v = m.number(key);
-  if (!(v > 0.0 && v <= hi)) {
-    std::ostringstream e;
-    e << "a number in (0, " << hi << "] (> 0 and at most " << hi << ")";
-    m.fail(key, m.text(key), e.str());
-  }
-  return v;
-}
-
 Control control_from_name(const YamlMap& node, const std::string& key) {
   const std::string name = node.choice(key, {"elevator", "aileron", "rudder"});
   if (name == "elevator") return Control::kElevator;
@@ -63,7 +52,7 @@ SurfaceDefinition load_surface(const YamlMap& node) {
     st.allow_only({"x_le_m", "y_m", "z_m", "chord_m", "twist_deg"});
     SurfaceStation station;
     station.leading_edge_m = {st.number("x_le_m"), st.number("y_m"), st.number("z_m")};
-    station.chord_m = positive_at_most(st, "chord_m", kMaxChordM);
+    station.chord_m = st.positive_at_most("chord_m", kMaxChordM);
     station.twist_rad = st.number_in("twist_deg", -30.0, 30.0, 0.0) * kDeg;
     if (s.symmetric && station.leading_edge_m.y() < 0.0)
       st.fail("y_m", std::to_string(station.leading_edge_m.y()),

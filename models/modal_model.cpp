@@ -310,12 +310,7 @@ ModalModel read_modal_import(const YamlMap& modal) {
     // The ranges of a beam structure's masses (structure_definition.cpp).
     constexpr double kMaxMassKg = 1e6;
     constexpr double kMaxInertiaKgm2 = 1e10;
-    d.mass_properties.mass_kg = mp.number("mass_kg");
-    if (!(d.mass_properties.mass_kg > 0.0 && d.mass_properties.mass_kg <= kMaxMassKg)) {
-      std::ostringstream e;
-      e << "a number in (0, " << kMaxMassKg << "] (> 0 and at most " << kMaxMassKg << ")";
-      mp.fail("mass_kg", mp.text("mass_kg"), e.str());
-    }
+    d.mass_properties.mass_kg = mp.positive_at_most("mass_kg", kMaxMassKg);
     const auto cg = mp.numbers("cg_b_m");
     if (cg.size() != 3) mp.fail("cg_b_m", std::to_string(cg.size()) + " values", "[x, y, z]");
     d.mass_properties.cg_b_m = Eigen::Vector3d(cg[0], cg[1], cg[2]);

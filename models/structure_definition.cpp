@@ -34,18 +34,6 @@ constexpr double kMaxMassKg = 1e6;
 constexpr double kMaxInertiaKgm2 = 1e10;
 constexpr int kMaxModes = 1000;
 
-// A number in (0, hi]; the message names the range.
-double positive_at_most(const YamlMap& s, const std::string& key, double hi) {
-  const double v = s.number(key);
-  if (!(v > 0.0 && v <= hi))
-    s.fail(key, s.text(key), "a number in (0, " + num(hi) + "] (> 0 and at most " + num(hi) + ")");
-  return v;
-}
-
-double positive_at_most(const YamlMap& s, const std::string& key, double hi, double fallback) {
-  return s.has(key) ? positive_at_most(s, key, hi) : fallback;
-}
-
 BeamStation read_station(const YamlMap& s) {
   s.allow_only({"y_m", "elastic_axis_x_m", "elastic_axis_z_m", "ei_flap_nm2", "ei_lag_nm2",
                 "gj_nm2", "ea_n", "mass_per_length_kgpm", "torsional_inertia_kgm2pm",
@@ -54,14 +42,14 @@ BeamStation read_station(const YamlMap& s) {
   st.y_m = s.number("y_m");
   st.elastic_axis_x_m = s.number("elastic_axis_x_m", 0.0);
   st.elastic_axis_z_m = s.number("elastic_axis_z_m", 0.0);
-  st.ei_flap_nm2 = positive_at_most(s, "ei_flap_nm2", kMaxStiffness);
-  st.ei_lag_nm2 = positive_at_most(s, "ei_lag_nm2", kMaxStiffness);
-  st.gj_nm2 = positive_at_most(s, "gj_nm2", kMaxStiffness);
-  st.ea_n = positive_at_most(s, "ea_n", kMaxStiffness,
+  st.ei_flap_nm2 = s.positive_at_most("ei_flap_nm2", kMaxStiffness);
+  st.ei_lag_nm2 = s.positive_at_most("ei_lag_nm2", kMaxStiffness);
+  st.gj_nm2 = s.positive_at_most("gj_nm2", kMaxStiffness);
+  st.ea_n = s.positive_at_most("ea_n", kMaxStiffness,
                              kDefaultAxialPerBending_m2 * std::max(st.ei_flap_nm2, st.ei_lag_nm2));
-  st.mass_per_length_kgpm = positive_at_most(s, "mass_per_length_kgpm", kMaxMassPerLengthKgpm);
+  st.mass_per_length_kgpm = s.positive_at_most("mass_per_length_kgpm", kMaxMassPerLengthKgpm);
   st.torsional_inertia_kgm2pm =
-      positive_at_most(s, "torsional_inertia_kgm2pm", kMaxTorsionalInertiaKgm2pm);
+      s.positive_at_most("torsional_inertia_kgm2pm", kMaxTorsionalInertiaKgm2pm);
   st.cg_offset_m = s.number_in("cg_offset_m", -kMaxCgOffsetM, kMaxCgOffsetM, 0.0);
   const double offset_inertia = st.mass_per_length_kgpm * st.cg_offset_m * st.cg_offset_m;
   if (st.torsional_inertia_kgm2pm < offset_inertia)
@@ -76,7 +64,7 @@ LumpedMass read_lumped_mass(const YamlMap& s, double y_lo, double y_hi) {
                 "attach_y_m"});
   LumpedMass m;
   m.name = s.text("name");
-  m.mass_kg = positive_at_most(s, "mass_kg", kMaxMassKg);
+  m.mass_kg = s.positive_at_most("mass_kg", kMaxMassKg);
   const auto p = s.numbers("position_b_m");
   if (p.size() != 3) s.fail("position_b_m", std::to_string(p.size()) + " values", "[x, y, z]");
   m.position_b_m = Eigen::Vector3d(p[0], p[1], p[2]);

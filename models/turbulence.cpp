@@ -77,17 +77,6 @@ constexpr double kMaxAltitudeM = 30000.0;
 constexpr double kMaxWindMps = 100.0;
 constexpr double kMaxScaleLengthM = 1e4;  // MIL-F-8785C: 533 m above 2000 ft
 
-// A required number in (0, hi]; the message names the range.
-double positive_at_most(const YamlMap& m, const std::string& key, double hi) {
-  const double v = m.number(key);
-  if (!(v > 0.0 && v <= hi)) {
-    std::ostringstream e;
-    e << "a number in (0, " << hi << "] (> 0 and at most " << hi << ")";
-    m.fail(key, m.text(key), e.str());
-  }
-  return v;
-}
-
 void require(bool ok, const std::string& what) {
   if (!ok) throw InputError("turbulence: " + what);
 }
@@ -126,10 +115,10 @@ TurbulenceSettings load_turbulence(const YamlMap& map, double heading_rad) {
                   "wind_speed_20ft_mps", "sigma_u_mps", "sigma_v_mps", "sigma_w_mps", "length_u_m",
                   "length_v_m", "length_w_m"});
   TurbulenceSettings s;
-  s.airspeed_mps = positive_at_most(map, "airspeed_mps", kMaxAirspeedMps);
+  s.airspeed_mps = map.positive_at_most("airspeed_mps", kMaxAirspeedMps);
   s.start_time_s = map.number_in("start_s", 0.0, kMaxTimeS);
-  s.duration_s = positive_at_most(map, "duration_s", kMaxTimeS);
-  s.sample_period_s = positive_at_most(map, "sample_period_s", kMaxSamplePeriodS);
+  s.duration_s = map.positive_at_most("duration_s", kMaxTimeS);
+  s.sample_period_s = map.positive_at_most("sample_period_s", kMaxSamplePeriodS);
   if (s.duration_s / s.sample_period_s > 1e8) {
     map.fail("sample_period_s", std::to_string(s.sample_period_s),
              "a period giving at most 1e8 samples over duration_s");
@@ -143,7 +132,7 @@ TurbulenceSettings load_turbulence(const YamlMap& map, double heading_rad) {
   }
   const auto value = [&](const char* key, double& field, bool length) {
     if (!low_altitude || map.has(key))
-      field = length ? positive_at_most(map, key, kMaxScaleLengthM)
+      field = length ? map.positive_at_most(key, kMaxScaleLengthM)
                      : map.number_in(key, 0.0, kMaxWindMps);
   };
   value("sigma_u_mps", p.sigma_u_mps, false);
