@@ -266,11 +266,13 @@ LshadeResult compass_polish(const PolishObjective& objective, const std::vector<
     systems.push_back(c);
   }
   double h = opt.initial_step;
+  int failures = 0;          // consecutive iterations without a better neighbour
   std::vector<double> move;  // last successful step (search coordinates)
   for (int it = 0; it < opt.max_iterations; ++it) {
     // Neighbours along the coordinates of every system and, after a successful step, the point
     // one more such step ahead (Hooke-Jeeves pattern move), clamped into the box.
     std::vector<std::vector<double>> xs;
+    bool pattern_first = false;  // xs[0] is the pattern move
     auto add = [&](std::vector<double> theta) {
       for (std::size_t j = 0; j < D; ++j)
         theta[j] = std::clamp(theta[j], box[j].lower, box[j].upper);
@@ -283,8 +285,10 @@ LshadeResult compass_polish(const PolishObjective& objective, const std::vector<
       std::vector<double> theta = result.best_x;
       for (std::size_t j = 0; j < D; ++j) theta[j] += move[j];
       add(std::move(theta));
+      pattern_first = !xs.empty();
     }
-    for (const auto& c : systems) {
+    {
+      const PolishCoordinates& c = systems[static_cast<std::size_t>(it) % systems.size()];
       std::vector<double> y, scale, theta;
       c.to_linear(result.best_x, y, scale);
       for (std::size_t j = 0; j < y.size(); ++j)
@@ -331,14 +335,21 @@ LshadeResult compass_polish(const PolishObjective& objective, const std::vector<
         best = k;
     if (best < winners.size()) {
       const auto& x = xs[winners[best]];
+      // A pattern move that wins again is doubled: far from the optimum the point then travels
+      // geometrically along a direction that keeps paying instead of one step per iteration.
+      const bool repeat = pattern_first && winners[best] == 0;
       move.resize(D);
-      for (std::size_t j = 0; j < D; ++j) move[j] = x[j] - result.best_x[j];
+      for (std::size_t j = 0; j < D; ++j) move[j] = (x[j] - result.best_x[j]) * (repeat ? 2.0 : 1.0);
+      failures = 0;
       result.best_x = x;
       result.best_value = vals[best].value;
       if (std::isfinite(vals[best].aux)) result.best_aux = vals[best].aux;
       continue;
     }
     move.clear();
+    // The step shrinks once every system has failed at it in turn.
+    if (++failures < static_cast<int>(systems.size())) continue;
+    failures = 0;
     h *= 0.5;
     if (h < opt.min_step) break;
   }

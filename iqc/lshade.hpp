@@ -66,10 +66,13 @@ LshadeResult lshade_minimize(const LazyObjective& objective, const std::vector<P
                              const std::vector<std::vector<double>>& initial_guesses = {});
 
 // Local refinement after the global search: compass (coordinate pattern) search from the best
-// point. The neighbours are y +- h scale_k e_k in each of the given coordinate systems y(theta)
-// (default: the search coordinates, scale = box width) and, after a success, one Hooke-Jeeves
-// pattern move; h starts at initial_step and is halved whenever no neighbour beats the current
-// point, until it is below min_step. Each neighbour is tested once, in parallel, at the value the
+// point. The neighbours are y +- h scale_k e_k in one of the given coordinate systems y(theta)
+// (default: the search coordinates, scale = box width), the systems taking turns by iteration,
+// and, after a success, one Hooke-Jeeves pattern move, doubled each time it wins again; h starts
+// at initial_step and is halved once every system in turn has found no neighbour that beats the
+// current point, until it is below min_step. Taking turns halves an iteration's solves against
+// probing all systems at once, for the same or a lower bound on the shipped takeoff (docs/iqc.md,
+// Measurements). Each neighbour is tested once, in parallel, at the value the
 // current point must be beaten by (best (1 - rel_tol)); of those that pass, only the `resolve`
 // with the highest scores (for the IQC analysis: the margin of P(t0) at that level) get a value,
 // and the best of them moves the point. Ties go to the lowest index, so the result does not
