@@ -339,7 +339,8 @@ LshadeResult compass_polish(const PolishObjective& objective, const std::vector<
       // geometrically along a direction that keeps paying instead of one step per iteration.
       const bool repeat = pattern_first && winners[best] == 0;
       move.resize(D);
-      for (std::size_t j = 0; j < D; ++j) move[j] = (x[j] - result.best_x[j]) * (repeat ? 2.0 : 1.0);
+      const double growth = repeat ? 2.0 : 1.0;
+      for (std::size_t j = 0; j < D; ++j) move[j] = (x[j] - result.best_x[j]) * growth;
       failures = 0;
       result.best_x = x;
       result.best_value = vals[best].value;
