@@ -14,6 +14,7 @@ option(HALE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(HALE_TSAN "Build with ThreadSanitizer (OpenMP paths)" OFF)
 option(HALE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(HALE_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(HALE_BUILD_PYTHON "Build the Python module hale (pybind11, docs/python.md)" OFF)
 option(HALE_WITH_MPI "Build the MPI campaign runner" OFF)
 # x86-64-v3 (AVX2, FMA) for every target when the build machine runs it: one setting for all, so
 # that Eigen's alignment and vectorisation agree across the libraries. A Riccati solve of the
@@ -46,6 +47,11 @@ if(HALE_X86_64_V3)
   endif()
 endif()
 
+# The Python module is a shared object that links the static libraries: they need -fPIC.
+if(HALE_BUILD_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 # Warning and sanitizer flags shared by every target of the project.
 add_library(hale_options INTERFACE)
 # -Wno-restrict: GCC 12 reports false positives inside std::string concatenation at -O2/-O3
@@ -76,6 +82,10 @@ if(HALE_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+# After the tests: the module's pytest files join ctest.
+if(HALE_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 if(HALE_BUILD_BENCH)
   find_package(benchmark REQUIRED)

@@ -1,7 +1,14 @@
 # Every cmd_<verb>.cpp registers its verb; the executable links the libraries that exist.
 file(GLOB HALE_VERB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 file(GLOB HALE_STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/study/*.cpp)
-add_executable(hale main.cpp options.cpp takeoff_binding.cpp search_space.cpp ${HALE_VERB_SOURCES} ${HALE_STUDY_SOURCES})
+# What the verbs share with the Python module (python/): the requests of the verbs.
+file(GLOB HALE_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
+set(HALE_SHARED_SOURCES options.cpp takeoff_binding.cpp search_space.cpp ${HALE_APP_SOURCES} ${HALE_STUDY_SOURCES})
+# The executable compiles these itself and links the libraries in this order: linked through a
+# static hale_app instead, its runs differed from the same runs in the test programs and hale-mpi
+# in the last bits (TakeoffSearch.*, cli.hale_mpi_matches_hale_mc), presumably another choice of
+# the duplicated inline kernel instances, which GCC compiles with contracted multiply-adds.
+add_executable(hale main.cpp ${HALE_SHARED_SOURCES} ${HALE_VERB_SOURCES})
 target_link_libraries(hale PRIVATE hale_options hale_common Boost::program_options nlohmann_json::nlohmann_json SUNDIALS::cvode_shared)
 target_compile_definitions(hale PRIVATE HALE_VERSION="${PROJECT_VERSION}")
 foreach(lib hale_models hale_fcs hale_sim hale_iqc hale_linearize hale_montecarlo hale_worstcase)
@@ -21,4 +28,20 @@ if(HALE_WITH_MPI)
                                          hale_fcs hale_models Boost::program_options
                                          nlohmann_json::nlohmann_json)
   set_target_properties(hale-mpi PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+endif()
+
+# hale_app: the same shared sources as a static library for the Python module (HALE_BUILD_PYTHON).
+if(HALE_BUILD_PYTHON)
+  add_library(hale_app STATIC ${HALE_SHARED_SOURCES})
+  target_include_directories(hale_app PUBLIC ${HALE_SOURCE_DIR})
+  target_link_libraries(hale_app PRIVATE hale_options)
+  target_link_libraries(hale_app PUBLIC hale_common Boost::program_options nlohmann_json::nlohmann_json
+                                        SUNDIALS::cvode_shared)
+  target_compile_definitions(hale_app PRIVATE HALE_VERSION="${PROJECT_VERSION}"
+                                              HALE_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")
+  foreach(lib hale_models hale_fcs hale_sim hale_iqc hale_linearize hale_montecarlo hale_worstcase)
+    if(TARGET ${lib})
+      target_link_libraries(hale_app PUBLIC ${lib})
+    endif()
+  endforeach()
 endif()

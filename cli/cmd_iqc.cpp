@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <iostream>
 
+#include "cli/app/requests.hpp"
 #include "cli/command.hpp"
 #include "cli/options.hpp"
 #include "common/csv.hpp"
@@ -34,18 +35,8 @@ void print_summary(const AnalysisResult& r, const AnalysisProblem& p, const std:
 }
 
 void write_worst_case(const std::string& path, const AnalysisProblem& p, const AnalysisResult& r) {
-  const hale::iqc::Signal sig = hale::iqc::worst_case_disturbance(p, r);
-  std::vector<std::string> cols = {"time_s"};
-  for (int j = 0; j < p.nd(); ++j) {
-    const auto k = static_cast<std::size_t>(p.nw + j);
-    cols.push_back(k < p.plant.input_names.size() ? p.plant.input_names[k]
-                                                  : "d" + std::to_string(j + 1));
-  }
-  Eigen::MatrixXd table(sig.values.rows(), sig.values.cols() + 1);
-  for (Eigen::Index i = 0; i < sig.values.rows(); ++i)
-    table(i, 0) = sig.times_s[static_cast<std::size_t>(i)];
-  table.rightCols(sig.values.cols()) = sig.values;
-  hale::write_csv_file(path, cols, table);
+  const hale::app::WorstCaseTable table = hale::app::worst_case_table(p, r);
+  hale::write_csv_file(path, table.columns, table.values);
 }
 
 int run_iqc(const std::vector<std::string>& args) {
@@ -92,9 +83,7 @@ int run_iqc(const std::vector<std::string>& args) {
       hale::iqc::load_problem(problem_file, hale::cli::collect_overrides(sets));
   AnalysisProblem& base = loaded.problem;
   if (threads > 0) base.settings.optimizer.threads = threads;
-  if ((bound_given || !sweep_bound.empty()) && !base.uncertainty.has_settable_bound())
-    throw hale::InputError(problem_file, "uncertainty", "no block with a bound that is not fixed",
-                           "a dynamic_lti or static_real block without fixed_bound for --bound / --sweep-bound");
+  if (bound_given || !sweep_bound.empty()) hale::app::require_settable_bound(base, problem_file);
   if (bound_given) base.uncertainty.set_bound(bound);
 
   const bool json = vm.count("json") > 0;

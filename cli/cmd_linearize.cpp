@@ -3,6 +3,7 @@
 #include <iomanip>
 #include <iostream>
 
+#include "cli/app/requests.hpp"
 #include "cli/command.hpp"
 #include "cli/options.hpp"
 #include "common/csv.hpp"
@@ -42,33 +43,21 @@ int run_linearize(const std::vector<std::string>& args) {
   if (!hale::cli::parse_options("linearize", "--scenario FILE --out DIR [--order N] [--grid-s DT]",
                                 desc, args, vm))
     return 0;
-  using hale::cli::require_option_in;
-  // The analysis model has a few dozen states; the takeoff a few tens of seconds, so a grid step
-  // below a millisecond only multiplies the export's size.
-  require_option_in("linearize", "--order", order, 0, 1000, "states (0: no reduction)");
-  require_option_in("linearize", "--grid-s", grid, 1e-3, 1.0, "s");
-  if (!(bound > 0.0 && bound < 1.0))
-    throw hale::InputError("hale linearize", "--bound", std::to_string(bound),
-                           "0 < b < 1 (well-posed disk)");
-  require_option_in("linearize", "--extra-delay-s", extra_delay, 0.0, 1.0, "s");
-  if (vm.count("gust-energy"))
-    require_option_in("linearize", "--gust-energy", energy, 1e-6, 1e3, "m^3/s^2");
-  if (vm.count("gust-airspeed-mps"))
-    require_option_in("linearize", "--gust-airspeed-mps", airspeed, 1.0, 100.0, "m/s");
+  hale::app::LinearizeRequest request;
+  request.order = order;
+  request.grid_s = grid;
+  request.bound = bound;
+  if (vm.count("campaign")) request.campaign_file = campaign;
+  if (vm.count("gust-energy")) request.gust_energy_m3ps2 = energy;
+  if (vm.count("gust-airspeed-mps")) request.gust_airspeed_mps = airspeed;
+  request.extra_delay_s = extra_delay;
+  request.parameter_channels = vm.count("no-parameter-channels") == 0;
+  request.reference_trajectory = vm.count("reference-trajectory") > 0;
+  hale::app::check_linearize_request(request);
   hale::prepare_output_folder(out, "--out");  // before the analysis, not after it
   const auto scenario = hale::sim::load_scenario(scenario_file, hale::cli::collect_overrides(sets));
-  hale::linearize::TakeoffAnalysisSettings s;
-  s.grid_s = grid;
-  s.order = order;
-  s.bound = bound;
-  s.extra_sensor_delay_s = extra_delay;
-  s.wind.campaign_file =
-      vm.count("campaign") ? campaign : hale::linearize::campaign_for_scenario(scenario_file);
-  if (!s.wind.campaign_file.empty() && !vm.count("no-parameter-channels"))
-    s.parameters = hale::linearize::campaign_parameter_ranges(s.wind.campaign_file, scenario.aircraft->uncertainty);
-  s.reference_trajectory = vm.count("reference-trajectory") > 0;
-  if (vm.count("gust-energy")) s.wind.energy_m3ps2 = energy;
-  if (vm.count("gust-airspeed-mps")) s.wind.airspeed_mps = airspeed;
+  const hale::linearize::TakeoffAnalysisSettings s =
+      hale::app::takeoff_analysis_settings(request, scenario_file, scenario);
   std::cerr << "hale linearize: " << scenario_file << ", grid " << grid << " s\n";
   const auto a = hale::linearize::analyse_takeoff(scenario, s);
   hale::linearize::write_takeoff_analysis(a, s, out);

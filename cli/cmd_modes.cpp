@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/app/requests.hpp"
 #include "cli/command.hpp"
 #include "cli/options.hpp"
 #include "models/aircraft.hpp"
@@ -19,15 +20,10 @@ int run_modes(const std::vector<std::string>& args) {
   po::variables_map vm;
   if (!hale::cli::parse_options("modes", "--aircraft FILE [--json]", desc, args, vm)) return 0;
   const auto ac = hale::models::load_aircraft(aircraft_file, hale::cli::collect_overrides(sets));
-  const auto& s = ac->structure;
-  nlohmann::json modes = nlohmann::json::array();
-  for (int i = 0; i < s.mode_count(); ++i)
-    modes.push_back({{"mode", i + 1},
-                     {"frequency_hz", s.frequencies_hz()(i)},
-                     {"damping_ratio", s.damping_ratios()(i)},
-                     {"label", s.labels()[static_cast<std::size_t>(i)]}});
+  const nlohmann::json record = hale::app::modes_json(*ac);
+  const auto& modes = record["modes"];
   if (vm.count("json")) {
-    std::cout << nlohmann::json{{"aircraft", ac->name}, {"modes", modes}}.dump(2) << "\n";
+    std::cout << record.dump(2) << "\n";
     return 0;
   }
   std::cout << "mode  frequency_hz  damping  label\n";

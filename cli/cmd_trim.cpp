@@ -3,6 +3,7 @@
 #include <iostream>
 #include <numbers>
 
+#include "cli/app/requests.hpp"
 #include "cli/command.hpp"
 #include "cli/options.hpp"
 #include "common/error.hpp"
@@ -29,11 +30,7 @@ int run_trim(const std::vector<std::string>& args) {
   if (!hale::cli::parse_options("trim", "--aircraft FILE --veas V [--altitude H] [--gamma-deg G]", desc,
                                 args, vm))
     return 0;
-  using hale::cli::require_option_in;
-  using namespace hale::sim;  // the envelope's limits
-  require_option_in("trim", "--veas", veas, kMinVeasMps, kMaxVeasMps, "m/s");
-  require_option_in("trim", "--altitude", altitude, kMinAltitudeM, kMaxAltitudeM, "m");
-  require_option_in("trim", "--gamma-deg", gamma_deg, -kMaxAbsGammaDeg, kMaxAbsGammaDeg, "deg");
+  hale::app::check_trim_request(veas, altitude, gamma_deg);
   const auto ac = hale::models::load_aircraft(aircraft_file, hale::cli::collect_overrides(sets));
   const hale::sim::Dynamics dyn(ac);
   const auto t = hale::sim::trim(dyn, {veas, altitude, gamma_deg * std::numbers::pi / 180.0});

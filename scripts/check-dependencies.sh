@@ -11,6 +11,7 @@ declare -A allowed=(
   [linearize]="common models fcs sim iqc linearize"
   [montecarlo]="common models fcs sim montecarlo"
   [worstcase]="common models fcs sim iqc worstcase"
+  [python]="common models fcs sim iqc linearize montecarlo worstcase cli python"
 )
 status=0
 for module in "${!allowed[@]}"; do
@@ -24,5 +25,14 @@ for module in "${!allowed[@]}"; do
     fi
   done < <(grep -rHE '^#include "[a-z_]+/' "$root/$module" --include='*.hpp' --include='*.cpp' || true)
 done
+# The Python module binds the libraries, never the CLI: of cli/ only what the verbs share with it
+# (the hale_app library: cli/app/, cli/study/, the campaign binding and the search space).
+if [ -d "$root/python" ]; then
+  while IFS= read -r hit; do
+    echo "dependency violation: ${hit%%:*} includes a header of the hale CLI (python may use cli/app/, cli/study/, cli/takeoff_binding.hpp, cli/search_space.hpp)"
+    status=1
+  done < <(grep -rHE '^#include "cli/' "$root/python" --include='*.hpp' --include='*.cpp' |
+           grep -vE '#include "cli/(app/|study/|takeoff_binding\.hpp|search_space\.hpp)' || true)
+fi
 [ $status -eq 0 ] && echo "module dependencies: one-way, ok"
 exit $status

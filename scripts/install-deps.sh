@@ -8,6 +8,7 @@ packages=(
   libyaml-cpp-dev libmatio-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-matplotlib
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-scipy
   libopenmpi-dev openmpi-bin
 )
 
