@@ -110,13 +110,29 @@ CsvTable read_csv(const std::string& path) {
   return table;
 }
 
+namespace {
+// One line of `count` cells separated by commas; write_cell(i) writes cell i.
+template <class WriteCell>
+void write_line(std::ostream& out, std::size_t count, WriteCell write_cell) {
+  for (std::size_t i = 0; i < count; ++i) {
+    if (i > 0) out << ',';
+    write_cell(i);
+  }
+  out << '\n';
+}
+}  // namespace
+
+void write_csv_row(std::ostream& out, const std::vector<std::string>& cells) {
+  write_line(out, cells.size(), [&](std::size_t i) { out << cells[i]; });
+}
+
 void write_csv(std::ostream& out, const std::vector<std::string>& columns,
                const Eigen::MatrixXd& values) {
-  for (std::size_t i = 0; i < columns.size(); ++i) out << (i ? "," : "") << columns[i];
-  out << '\n' << std::setprecision(17);
+  write_csv_row(out, columns);
+  out << std::setprecision(17);
   for (Eigen::Index r = 0; r < values.rows(); ++r) {
-    for (Eigen::Index c = 0; c < values.cols(); ++c) out << (c ? "," : "") << values(r, c);
-    out << '\n';
+    write_line(out, static_cast<std::size_t>(values.cols()),
+               [&](std::size_t c) { out << values(r, static_cast<Eigen::Index>(c)); });
   }
 }
 

@@ -31,6 +31,10 @@ struct CsvTable {
 // Reads a table; unreadable file, ragged rows or non-numeric cells are InputErrors with the line.
 CsvTable read_csv(const std::string& path);
 
+// Writes one line of cells that are text already, separated by commas: a header row, or a row of
+// a table whose cells have a format of their own.
+void write_csv_row(std::ostream& out, const std::vector<std::string>& cells);
+
 // Writes a table with full double precision (round-trips exactly).
 void write_csv(std::ostream& out, const std::vector<std::string>& columns,
                const Eigen::MatrixXd& values);

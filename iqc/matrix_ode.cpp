@@ -1,43 +1,13 @@
 #include "iqc/matrix_ode.hpp"
 
-#include <cvode/cvode.h>
-#include <nvector/nvector_serial.h>
-#include <sundials/sundials_context.h>
-#include <sundials/sundials_linearsolver.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunlinsol/sunlinsol_spgmr.h>
-#include <sunmatrix/sunmatrix_dense.h>
+#include <utility>
 
-#include <cmath>
-#include <memory>
-
+#include "common/ode_solver.hpp"
 #include "iqc/fast_nvector.hpp"
 #include "iqc/lyapunov.hpp"
 
 namespace hale::iqc {
 namespace {
-
-// RAII owners of the SUNDIALS handles (one context per integration, as SUNDIALS requires for
-// thread safety).
-struct Context {
-  SUNContext ctx = nullptr;
-  Context() { SUNContext_Create(nullptr, &ctx); }
-  ~Context() { SUNContext_Free(&ctx); }
-  Context(const Context&) = delete;
-  Context& operator=(const Context&) = delete;
-};
-struct VectorFree {
-  void operator()(_generic_N_Vector* v) const { N_VDestroy(v); }
-};
-struct CvodeFree {
-  void operator()(void* mem) const { CVodeFree(&mem); }
-};
-struct LinSolFree {
-  void operator()(_generic_SUNLinearSolver* ls) const { SUNLinSolFree(ls); }
-};
-struct MatFree {
-  void operator()(_generic_SUNMatrix* m) const { SUNMatDestroy(m); }
-};
 
 struct Workspace {
   MatrixOde* ode = nullptr;
@@ -52,163 +22,123 @@ struct Workspace {
   bool symmetric = false;  // state kept exactly symmetric (modified Newton solver)
 };
 
-Eigen::Map<Eigen::MatrixXd> as_matrix(N_Vector v, Eigen::Index n) {
-  return {N_VGetArrayPointer(v), n, n};
+// The solver's vector of n^2 entries as the n x n matrix it holds (column-major).
+Eigen::Map<const Eigen::MatrixXd> as_matrix(const ConstOdeVector& v, Eigen::Index n) {
+  return {v.data(), n, n};
+}
+Eigen::Map<Eigen::MatrixXd> as_matrix(OdeVector& v, Eigen::Index n) { return {v.data(), n, n}; }
+Eigen::Map<const Eigen::MatrixXd> state_matrix(const OdeSolver& solver, Eigen::Index n) {
+  return {solver.state().data(), n, n};
 }
 
-int rhs_fn(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
-  auto* w = static_cast<Workspace*>(user);
-  w->P = as_matrix(y, w->n);
-  std::string why = w->ode->rhs(t, w->P, w->F);
-  if (!why.empty() || !w->F.allFinite()) {
-    if (w->failure.empty()) {
-      w->failure = why.empty() ? "non-finite derivative" : why;
-      w->failure_t = t;
+int rhs(Workspace& w, double t, const ConstOdeVector& y, OdeVector ydot) {
+  w.P = as_matrix(y, w.n);
+  std::string why = w.ode->rhs(t, w.P, w.F);
+  if (!why.empty() || !w.F.allFinite()) {
+    if (w.failure.empty()) {
+      w.failure = why.empty() ? "non-finite derivative" : why;
+      w.failure_t = t;
     }
     return -1;
   }
-  if (w->symmetric) {
+  if (w.symmetric) {
     // The exact right-hand side of a symmetric equation is symmetric; products such as C'MC
     // and U'R^-1U are not, to the last bit.
-    as_matrix(ydot, w->n) = 0.5 * (w->F + w->F.transpose());
+    as_matrix(ydot, w.n) = 0.5 * (w.F + w.F.transpose());
   } else {
-    as_matrix(ydot, w->n) = w->F;
+    as_matrix(ydot, w.n) = w.F;
   }
   return 0;
 }
 
-int jtsetup_fn(sunrealtype t, N_Vector y, N_Vector /*fy*/, void* user) {
-  auto* w = static_cast<Workspace*>(user);
-  w->P = as_matrix(y, w->n);
-  return w->ode->jacobian(t, w->P, w->K_jt).empty() ? 0 : 1;
+int jacobian_times_setup(Workspace& w, double t, const ConstOdeVector& y) {
+  w.P = as_matrix(y, w.n);
+  return w.ode->jacobian(t, w.P, w.K_jt).empty() ? 0 : 1;
 }
 
-int jtimes_fn(N_Vector v, N_Vector Jv, sunrealtype /*t*/, N_Vector /*y*/, N_Vector /*fy*/,
-              void* user, N_Vector /*tmp*/) {
-  auto* w = static_cast<Workspace*>(user);
-  const auto V = as_matrix(v, w->n);
-  auto out = as_matrix(Jv, w->n);
+int jacobian_times(Workspace& w, const ConstOdeVector& v, OdeVector jv) {
+  const auto V = as_matrix(v, w.n);
   // Krylov vectors are not exactly symmetric, so the general operator V K + K' V is applied.
-  w->E.noalias() = V * w->K_jt;
-  w->E.noalias() += w->K_jt.transpose() * V;
-  out = w->E;
-  ++w->jac_products;
+  w.E.noalias() = V * w.K_jt;
+  w.E.noalias() += w.K_jt.transpose() * V;
+  as_matrix(jv, w.n) = w.E;
+  ++w.jac_products;
   return 0;
 }
 
-int psetup_fn(sunrealtype t, N_Vector y, N_Vector /*fy*/, sunbooleantype jok, sunbooleantype* jcur,
-              sunrealtype /*gamma*/, void* user) {
-  auto* w = static_cast<Workspace*>(user);
-  if (jok) {
-    *jcur = SUNFALSE;
+int preconditioner_setup(Workspace& w, double t, const ConstOdeVector& y, bool jacobian_ok,
+                         bool& jacobian_updated) {
+  if (jacobian_ok) {
+    jacobian_updated = false;
     return 0;
   }
-  w->P = as_matrix(y, w->n);
-  if (!w->ode->jacobian(t, w->P, w->K).empty()) return 1;
-  if (!w->lyap.factor(w->K)) return 1;
-  *jcur = SUNTRUE;
+  w.P = as_matrix(y, w.n);
+  if (!w.ode->jacobian(t, w.P, w.K).empty()) return 1;
+  if (!w.lyap.factor(w.K)) return 1;
+  jacobian_updated = true;
   return 0;
 }
 
-int psolve_fn(sunrealtype /*t*/, N_Vector /*y*/, N_Vector /*fy*/, N_Vector r, N_Vector z,
-              sunrealtype gamma, sunrealtype /*delta*/, int /*lr*/, void* user) {
-  auto* w = static_cast<Workspace*>(user);
+int preconditioner_solve(Workspace& w, const ConstOdeVector& r, OdeVector z, double gamma) {
   // (I - gamma J) Z = R with J[Z] = K'Z + ZK  <=>  (K - I/(2 gamma))' Z + Z (K - I/(2 gamma))
   // = -R / gamma.
-  const auto R = as_matrix(r, w->n);
-  w->C = -R / gamma;
-  ++w->prec_solves;
-  // The modified Newton iteration keeps every vector exactly symmetric (rhs_fn symmetrises F),
-  // so its solves use the symmetric variant; GMRES needs the general one.
-  const bool ok = w->symmetric ? w->lyap.solve_symmetric(-1.0 / (2.0 * gamma), w->C, w->E)
-                               : w->lyap.solve(-1.0 / (2.0 * gamma), w->C, w->E);
+  const auto R = as_matrix(r, w.n);
+  w.C = -R / gamma;
+  ++w.prec_solves;
+  // The modified Newton iteration keeps every vector exactly symmetric (rhs symmetrises F), so
+  // its solves use the symmetric variant; GMRES needs the general one.
+  const bool ok = w.symmetric ? w.lyap.solve_symmetric(-1.0 / (2.0 * gamma), w.C, w.E)
+                              : w.lyap.solve(-1.0 / (2.0 * gamma), w.C, w.E);
   if (!ok) return 1;
-  as_matrix(z, w->n) = w->E;
+  as_matrix(z, w.n) = w.E;
   return 0;
 }
 
-void silent_error_handler(int, const char*, const char*, char*, void*) {}
-
-// Modified Newton with the exact Lyapunov solve: a SUNLinearSolver of the iterative type whose
-// "iteration" is one application of the preconditioner, which is the exact Newton matrix
-// I - gamma J(K) for the Jacobian factor K of the last setup and the current gamma (the shift is
-// applied in the Bartels-Stewart solve, so a change of gamma needs no refactorisation and no
-// correction). CVODE treats it like a direct solver with a stale Jacobian: when Newton
-// converges slowly it asks for a new setup. GMRES around the same preconditioner needs an extra
-// preconditioner solve, a Jacobian product and the orthogonalisation per linear solve.
-struct NewtonLyapunovContent {
-  void* p_data = nullptr;
-  SUNPSetupFn p_setup = nullptr;
-  SUNPSolveFn p_solve = nullptr;
-  int last_flag = 0;
-};
-
-NewtonLyapunovContent* content_of(SUNLinearSolver s) {
-  return static_cast<NewtonLyapunovContent*>(s->content);
+// The Newton-Lyapunov solver is the modified Newton iteration whose preconditioner is the exact
+// Newton matrix I - gamma J(K) for the Jacobian factor K of the last setup, solved by
+// Bartels-Stewart (the shift gamma is applied in the solve, so a change of gamma needs no
+// refactorisation). GMRES around the same preconditioner needs an extra preconditioner solve, a
+// Jacobian product and the orthogonalisation per linear solve. The dense solver differentiates
+// by difference quotients.
+OdeFunctions matrix_ode_functions(Workspace& w, LinearSolverKind kind) {
+  OdeFunctions f;
+  f.rhs = [&w](double t, const ConstOdeVector& y, OdeVector ydot) { return rhs(w, t, y, ydot); };
+  if (kind == LinearSolverKind::kDense) return f;
+  f.preconditioner_setup = [&w](double t, const ConstOdeVector& y, bool jacobian_ok,
+                                bool& jacobian_updated, double /*gamma*/) {
+    return preconditioner_setup(w, t, y, jacobian_ok, jacobian_updated);
+  };
+  f.preconditioner_solve = [&w](const ConstOdeVector& r, OdeVector z, double gamma) {
+    return preconditioner_solve(w, r, z, gamma);
+  };
+  if (kind == LinearSolverKind::kKrylovLyapunov) {
+    f.jacobian_times_setup = [&w](double t, const ConstOdeVector& y) {
+      return jacobian_times_setup(w, t, y);
+    };
+    f.jacobian_times = [&w](const ConstOdeVector& v, OdeVector jv) {
+      return jacobian_times(w, v, jv);
+    };
+  }
+  return f;
 }
 
-SUNLinearSolver_Type nl_gettype(SUNLinearSolver) { return SUNLINEARSOLVER_ITERATIVE; }
-SUNLinearSolver_ID nl_getid(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
-int nl_setatimes(SUNLinearSolver, void*, SUNATimesFn) { return SUNLS_SUCCESS; }
-int nl_setpreconditioner(SUNLinearSolver s, void* p_data, SUNPSetupFn setup, SUNPSolveFn solve) {
-  content_of(s)->p_data = p_data;
-  content_of(s)->p_setup = setup;
-  content_of(s)->p_solve = solve;
-  return SUNLS_SUCCESS;
-}
-int nl_setscalingvectors(SUNLinearSolver, N_Vector, N_Vector) { return SUNLS_SUCCESS; }
-int nl_setzeroguess(SUNLinearSolver, sunbooleantype) { return SUNLS_SUCCESS; }
-int nl_initialize(SUNLinearSolver) { return SUNLS_SUCCESS; }
-int nl_setup(SUNLinearSolver s, SUNMatrix) {
-  auto* c = content_of(s);
-  if (c->p_setup == nullptr) return c->last_flag = SUNLS_SUCCESS;
-  const int flag = c->p_setup(c->p_data);
-  c->last_flag =
-      flag == 0 ? SUNLS_SUCCESS : (flag > 0 ? SUNLS_PSET_FAIL_REC : SUNLS_PSET_FAIL_UNREC);
-  return c->last_flag;
-}
-int nl_solve(SUNLinearSolver s, SUNMatrix, N_Vector x, N_Vector b, sunrealtype tol) {
-  auto* c = content_of(s);
-  if (c->p_solve == nullptr) return c->last_flag = SUNLS_PSOLVE_NULL;
-  const int flag = c->p_solve(c->p_data, b, x, tol, SUN_PREC_LEFT);
-  c->last_flag =
-      flag == 0 ? SUNLS_SUCCESS : (flag > 0 ? SUNLS_PSOLVE_FAIL_REC : SUNLS_PSOLVE_FAIL_UNREC);
-  return c->last_flag;
-}
-int nl_numiters(SUNLinearSolver) { return 1; }
-sunrealtype nl_resnorm(SUNLinearSolver) { return 0.0; }
-sunindextype nl_lastflag(SUNLinearSolver s) { return content_of(s)->last_flag; }
-int nl_space(SUNLinearSolver, long* lenrw, long* leniw) {
-  *lenrw = 0;
-  *leniw = 0;
-  return SUNLS_SUCCESS;
-}
-int nl_free(SUNLinearSolver s) {
-  if (s == nullptr) return SUNLS_SUCCESS;
-  delete content_of(s);
-  s->content = nullptr;
-  SUNLinSolFreeEmpty(s);
-  return SUNLS_SUCCESS;
-}
-
-SUNLinearSolver newton_lyapunov_solver(SUNContext ctx) {
-  SUNLinearSolver s = SUNLinSolNewEmpty(ctx);
-  if (s == nullptr) return nullptr;
-  s->content = new NewtonLyapunovContent();
-  s->ops->gettype = nl_gettype;
-  s->ops->getid = nl_getid;
-  s->ops->setatimes = nl_setatimes;
-  s->ops->setpreconditioner = nl_setpreconditioner;
-  s->ops->setscalingvectors = nl_setscalingvectors;
-  s->ops->setzeroguess = nl_setzeroguess;
-  s->ops->initialize = nl_initialize;
-  s->ops->setup = nl_setup;
-  s->ops->solve = nl_solve;
-  s->ops->numiters = nl_numiters;
-  s->ops->resnorm = nl_resnorm;
-  s->ops->lastflag = nl_lastflag;
-  s->ops->space = nl_space;
-  s->ops->free = nl_free;
+OdeSolverOptions solver_options(const MatrixOdeOptions& options) {
+  OdeSolverOptions s;
+  s.method = OdeMethod::kBdf;
+  s.iteration = options.linear_solver == LinearSolverKind::kNewtonLyapunov
+                    ? OdeIteration::kNewtonPreconditioner
+                : options.linear_solver == LinearSolverKind::kKrylovLyapunov
+                    ? OdeIteration::kNewtonGmres
+                    : OdeIteration::kNewtonDense;
+  s.relative_tolerance = options.rel_tol;
+  s.absolute_tolerance = options.abs_tol;
+  if (options.abs_tol_matrix.size() > 0) {
+    s.absolute_tolerances = options.abs_tol_matrix.reshaped();
+  }
+  s.max_steps_per_call = options.max_steps;
+  s.max_order = options.max_order;
+  s.print_solver_messages = false;           // every failure is reported in the result
+  s.customise_vector = use_fast_serial_ops;  // the work vectors are cloned from the state
   return s;
 }
 
@@ -224,52 +154,11 @@ MatrixOdeResult integrate_matrix_ode(MatrixOde& ode, double t_start, double t_en
   w.ode = &ode;
   w.n = P.rows();
   w.symmetric = options.linear_solver == LinearSolverKind::kNewtonLyapunov;
-  const auto n2 = static_cast<sunindextype>(w.n * w.n);
-
-  Context ctx;
-  std::unique_ptr<_generic_N_Vector, VectorFree> y(N_VNew_Serial(n2, ctx.ctx));
-  use_fast_serial_ops(y.get());  // before CVodeInit, which clones its vectors from y
-  if (w.symmetric) {
-    as_matrix(y.get(), w.n) = 0.5 * (P + P.transpose());
-  } else {
-    as_matrix(y.get(), w.n) = P;
-  }
-  std::unique_ptr<void, CvodeFree> mem(CVodeCreate(CV_BDF, ctx.ctx));
-  if (!mem || CVodeInit(mem.get(), rhs_fn, t_start, y.get()) != CV_SUCCESS) {
-    result.outcome = MatrixOdeOutcome::kSolverFailed;
-    result.reason = "CVODE: the integrator could not be set up (out of memory?)";
-    return result;
-  }
-  CVodeSetErrHandlerFn(mem.get(), silent_error_handler, nullptr);
-  std::unique_ptr<_generic_N_Vector, VectorFree> abs_tol;
-  if (options.abs_tol_matrix.size() > 0) {
-    abs_tol.reset(N_VClone(y.get()));
-    as_matrix(abs_tol.get(), w.n) = options.abs_tol_matrix;
-    CVodeSVtolerances(mem.get(), options.rel_tol, abs_tol.get());
-  } else {
-    CVodeSStolerances(mem.get(), options.rel_tol, options.abs_tol);
-  }
-  CVodeSetUserData(mem.get(), &w);
-  CVodeSetMaxNumSteps(mem.get(), options.max_steps);
-  CVodeSetMaxOrd(mem.get(), options.max_order);
-  CVodeSetStopTime(mem.get(), t_end);
-
-  std::unique_ptr<_generic_SUNLinearSolver, LinSolFree> ls;
-  std::unique_ptr<_generic_SUNMatrix, MatFree> jac;
-  if (options.linear_solver == LinearSolverKind::kNewtonLyapunov) {
-    ls.reset(newton_lyapunov_solver(ctx.ctx));
-    CVodeSetLinearSolver(mem.get(), ls.get(), nullptr);
-    CVodeSetPreconditioner(mem.get(), psetup_fn, psolve_fn);
-  } else if (options.linear_solver == LinearSolverKind::kKrylovLyapunov) {
-    ls.reset(SUNLinSol_SPGMR(y.get(), SUN_PREC_LEFT, 10, ctx.ctx));
-    CVodeSetLinearSolver(mem.get(), ls.get(), nullptr);
-    CVodeSetPreconditioner(mem.get(), psetup_fn, psolve_fn);
-    CVodeSetJacTimes(mem.get(), jtsetup_fn, jtimes_fn);
-  } else {
-    jac.reset(SUNDenseMatrix(n2, n2, ctx.ctx));
-    ls.reset(SUNLinSol_Dense(y.get(), jac.get(), ctx.ctx));
-    CVodeSetLinearSolver(mem.get(), ls.get(), jac.get());
-  }
+  const Eigen::MatrixXd P0 = w.symmetric ? Eigen::MatrixXd(0.5 * (P + P.transpose())) : P;
+  OdeSolver solver(matrix_ode_functions(w, options.linear_solver), t_start,
+                   Eigen::Map<const Eigen::VectorXd>(P0.data(), P0.size()),
+                   solver_options(options));
+  solver.set_stop_time(t_end);
 
   double t = t_start;
   const double direction = t_end > t_start ? 1.0 : -1.0;
@@ -284,8 +173,9 @@ MatrixOdeResult integrate_matrix_ode(MatrixOde& ode, double t_start, double t_en
       result.t = t;
       break;
     }
-    const int flag = CVode(mem.get(), t_end, y.get(), &t, CV_ONE_STEP);
-    if (flag < 0) {
+    OdeAdvance reached = solver.step(t_end);
+    t = reached.t;
+    if (!reached.ok()) {
       result.t = t;
       if (!w.failure.empty()) {
         result.outcome = MatrixOdeOutcome::kRhsFailed;
@@ -293,11 +183,11 @@ MatrixOdeResult integrate_matrix_ode(MatrixOde& ode, double t_start, double t_en
         result.t = w.failure_t;
       } else {
         result.outcome = MatrixOdeOutcome::kSolverFailed;
-        result.reason = std::string("CVODE: ") + CVodeGetReturnFlagName(flag);
+        result.reason = std::move(reached.failure);
       }
       break;
     }
-    w.P = as_matrix(y.get(), w.n);
+    w.P = state_matrix(solver, w.n);
     if (observer && !observer(t, w.P)) {
       result.outcome = MatrixOdeOutcome::kStoppedByObserver;
       result.t = t;
@@ -305,17 +195,13 @@ MatrixOdeResult integrate_matrix_ode(MatrixOde& ode, double t_start, double t_en
     }
     result.t = t;
   }
-  P = as_matrix(y.get(), w.n);
+  P = state_matrix(solver, w.n);
 
-  long v = 0;
-  CVodeGetNumSteps(mem.get(), &v);
-  result.stats.steps = v;
-  CVodeGetNumRhsEvals(mem.get(), &v);
-  result.stats.rhs_evals = v;
-  CVodeGetNumLinIters(mem.get(), &v);
-  result.stats.lin_iters = v;
-  CVodeGetNumPrecEvals(mem.get(), &v);
-  result.stats.prec_setups = v;
+  const OdeSolverStats stats = solver.stats();
+  result.stats.steps = stats.steps;
+  result.stats.rhs_evals = stats.rhs_evaluations;
+  result.stats.lin_iters = stats.linear_iterations;
+  result.stats.prec_setups = stats.preconditioner_setups;
   result.stats.prec_solves = w.prec_solves;
   result.stats.jac_products = w.jac_products;
   return result;

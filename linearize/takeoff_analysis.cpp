@@ -10,6 +10,7 @@
 
 #include "common/csv.hpp"
 #include "common/error.hpp"
+#include "common/timing.hpp"
 #include "linearize/export.hpp"
 #include "linearize/modal_analysis.hpp"
 #include "models/atmosphere.hpp"
@@ -17,10 +18,6 @@
 
 namespace hale::linearize {
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 nlohmann::json modes_json(const std::vector<ModeInfo>& modes, const models::ModalModel& structure) {
   nlohmann::json out = nlohmann::json::array();

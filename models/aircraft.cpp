@@ -3,12 +3,14 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
+#include <array>
 #include <cmath>
 #include <map>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "common/error.hpp"
 
@@ -98,19 +100,34 @@ RigidBodyMass read_mass(const YamlMap& top, const ModalModel& structure) {
   return out;
 }
 
+// The uncertainty factors, in file order: key, member and the range a file may give.
+struct FactorKey {
+  const char* key;
+  double UncertaintyFactors::*factor;
+  double lo, hi;
+};
+constexpr std::array<FactorKey, 7> kFactorKeys = {{
+    {"cm_alpha_factor", &UncertaintyFactors::cm_alpha, 0.0, 10.0},
+    {"cm_q_factor", &UncertaintyFactors::cm_q, 0.0, 10.0},
+    {"cl_alpha_factor", &UncertaintyFactors::cl_alpha, 0.1, 10.0},
+    {"cd0_factor", &UncertaintyFactors::cd0, 0.1, 10.0},
+    {"stiffness_factor", &UncertaintyFactors::stiffness, 0.05, 20.0},
+    {"damping_factor", &UncertaintyFactors::damping, 0.0, 20.0},
+    {"actuator_bandwidth_factor", &UncertaintyFactors::actuator_bandwidth, 0.05, 20.0},
+}};
+
+// YamlMap::allow_only takes a braced list: the table's keys as one.
+template <std::size_t... I>
+void allow_only_factor_keys(const YamlMap& m, std::index_sequence<I...>) {
+  m.allow_only({kFactorKeys[I].key...});
+}
+
 UncertaintyFactors read_uncertainty(const YamlMap& top) {
   UncertaintyFactors u;
   if (!top.has("uncertainty")) return u;
   const YamlMap m = top.map("uncertainty");
-  m.allow_only({"cm_alpha_factor", "cm_q_factor", "cl_alpha_factor", "cd0_factor", "stiffness_factor",
-                "damping_factor", "actuator_bandwidth_factor"});
-  u.cm_alpha = m.number_in("cm_alpha_factor", 0.0, 10.0, 1.0);
-  u.cm_q = m.number_in("cm_q_factor", 0.0, 10.0, 1.0);
-  u.cl_alpha = m.number_in("cl_alpha_factor", 0.1, 10.0, 1.0);
-  u.cd0 = m.number_in("cd0_factor", 0.1, 10.0, 1.0);
-  u.stiffness = m.number_in("stiffness_factor", 0.05, 20.0, 1.0);
-  u.damping = m.number_in("damping_factor", 0.0, 20.0, 1.0);
-  u.actuator_bandwidth = m.number_in("actuator_bandwidth_factor", 0.05, 20.0, 1.0);
+  allow_only_factor_keys(m, std::make_index_sequence<kFactorKeys.size()>());
+  for (const FactorKey& f : kFactorKeys) u.*f.factor = m.number_in(f.key, f.lo, f.hi, u.*f.factor);
   return u;
 }
 
@@ -129,13 +146,7 @@ UncertaintyFactors apply_uncertainty_overrides(const UncertaintyFactors& base, c
                                                const std::string& file) {
   YAML::Node root;
   YAML::Node u = root["uncertainty"];
-  u["cm_alpha_factor"] = base.cm_alpha;
-  u["cm_q_factor"] = base.cm_q;
-  u["cl_alpha_factor"] = base.cl_alpha;
-  u["cd0_factor"] = base.cd0;
-  u["stiffness_factor"] = base.stiffness;
-  u["damping_factor"] = base.damping;
-  u["actuator_bandwidth_factor"] = base.actuator_bandwidth;
+  for (const FactorKey& f : kFactorKeys) u[f.key] = base.*f.factor;
   apply_overrides(root, overrides, file);
   return read_uncertainty(YamlMap(root, file));
 }

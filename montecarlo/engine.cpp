@@ -10,16 +10,13 @@
 
 #include "common/error.hpp"
 #include "common/threads.hpp"
+#include "common/timing.hpp"
 #include "montecarlo/sampling.hpp"
 
 namespace hale::mc {
 namespace fs = std::filesystem;
 
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 std::vector<fs::path> journals_in(const std::string& dir) {
   std::vector<fs::path> out;

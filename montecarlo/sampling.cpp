@@ -2,7 +2,9 @@
 
 #include <charconv>
 #include <cmath>
+#include <sstream>
 
+#include "common/csv.hpp"
 #include "common/random.hpp"
 
 namespace hale::mc {
@@ -51,15 +53,16 @@ std::string format_number(double v) {
 }
 
 std::string sample_table_csv(const Campaign& campaign) {
-  std::string out = "run_index";
-  for (const auto& d : campaign.dispersions) out.append(1, ',').append(d.key);
-  out += '\n';
+  std::ostringstream out;
+  std::vector<std::string> cells{"run_index"};
+  for (const auto& d : campaign.dispersions) cells.push_back(d.key);
+  write_csv_row(out, cells);
   for (std::int64_t i = 0; i < campaign.runs; ++i) {
-    out += std::to_string(i);
-    for (const double v : sample_values(campaign, i)) out.append(1, ',').append(format_number(v));
-    out += '\n';
+    cells.assign(1, std::to_string(i));
+    for (const double v : sample_values(campaign, i)) cells.push_back(format_number(v));
+    write_csv_row(out, cells);
   }
-  return out;
+  return out.str();
 }
 
 }  // namespace hale::mc

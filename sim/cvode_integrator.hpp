@@ -1,9 +1,7 @@
 #pragma once
-// A small RAII wrapper around the SUNDIALS 6 integrators: CVODE's BDF (stiff) and Adams
-// (non-stiff multistep) and ARKODE's explicit Runge-Kutta (ERKStep, Cash-Karp 5(4): six stages, no
-// FSAL to lose at restarts). One SUNContext per integrator, every return flag checked, exceptions
-// never cross the C callback (caught, remembered, rethrown after the solver returns), statistics
-// available for benchmarks.
+// The simulator's integrator: common/ode_solver.hpp with the simulator's choices. Adams (the
+// default) iterates without a Jacobian, BDF with a dense Newton solve, and the explicit
+// Runge-Kutta needs neither; per-state absolute tolerances; statistics summed over restarts.
 //
 // Why the one-step method exists: the flight-control computer changes its commands at every
 // sample, which is a discontinuity of the right-hand side. A multistep method must restart at
@@ -11,14 +9,13 @@
 // per 20 ms sample), while a Runge-Kutta step needs no history and restarts at full order.
 #include <Eigen/Core>
 
-#include <exception>
-#include <functional>
-#include <memory>
 #include <string>
+
+#include "common/ode_solver.hpp"
 
 namespace hale::sim {
 
-enum class IntegrationMethod { kBdf, kAdams, kRungeKutta };
+using IntegrationMethod = OdeMethod;
 
 struct IntegratorOptions {
   IntegrationMethod method = IntegrationMethod::kAdams;
@@ -47,16 +44,12 @@ struct IntegratorStats {
 };
 
 // Right-hand side: xdot = f(t, x). Return 0 on success, > 0 for a recoverable failure (CVODE
-// retries with a smaller step), < 0 to stop.
-using RightHandSide = std::function<int(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
-                                        Eigen::Ref<Eigen::VectorXd> xdot)>;
+// retries with a smaller step), < 0 to stop. An exception stops the solver and leaves advance().
+using RightHandSide = OdeRightHandSide;
 
 class CvodeIntegrator {
  public:
   CvodeIntegrator(int n_states, RightHandSide rhs, const IntegratorOptions& options);
-  ~CvodeIntegrator();
-  CvodeIntegrator(const CvodeIntegrator&) = delete;
-  CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
 
   // Restarts the integration at (t0, x0): the first call and after every discontinuity.
   void reinitialise(double t0, const Eigen::Ref<const Eigen::VectorXd>& x0);
@@ -66,17 +59,11 @@ class CvodeIntegrator {
   std::string advance(double t_stop, Eigen::VectorXd& x, double& t_reached);
 
   [[nodiscard]] IntegratorStats stats() const;
-  [[nodiscard]] int size() const { return n_; }
+  [[nodiscard]] int size() const { return solver_.size(); }
 
  private:
-  static int callback(double t, void* y, void* ydot, void* user);  // N_Vector as void*
-  struct Handles;
-  int n_;
-  RightHandSide rhs_;
-  IntegratorOptions options_;
-  std::unique_ptr<Handles> h_;
-  std::exception_ptr pending_;
-  IntegratorStats accumulated_;
+  OdeSolver solver_;
+  IntegratorStats accumulated_;  // of the segments before the last restart
 };
 
 }  // namespace hale::sim
