@@ -14,7 +14,7 @@ option(HALE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(HALE_TSAN "Build with ThreadSanitizer (OpenMP paths)" OFF)
 option(HALE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(HALE_BUILD_BENCH "Build the Google Benchmark programs" ON)
-option(HALE_BUILD_PYTHON "Build the Python module hale (pybind11, docs/python.md)" OFF)
+option(HALE_BUILD_PYTHON "Build the Python module hale (pybind11, docs/python.md)" ON)
 option(HALE_WITH_MPI "Build the MPI campaign runner" OFF)
 # x86-64-v3 (AVX2, FMA) for every target when the build machine runs it: one setting for all, so
 # that Eigen's alignment and vectorisation agree across the libraries. A Riccati solve of the
@@ -47,9 +47,25 @@ if(HALE_X86_64_V3)
   endif()
 endif()
 
+# Eigen never splits a product over OpenMP threads, in every target alike. The parallelism of the
+# project is over runs and optimiser members, the matrices are small, and Eigen's split chooses
+# its blocking by the thread count, so a product would give other bits for another thread count.
+# Defined for one library only (as it was for iqc), the same Eigen product templates were compiled
+# two ways, and the copy the linker kept - hence the bits of a run - depended on how a program
+# was linked: the `hale` executable linked from a static library gave other last bits than the
+# test programs.
+add_compile_definitions(EIGEN_DONT_PARALLELIZE)
+
+# No contracted multiply-adds (a * b + c fused into one rounding) outside Eigen's explicit FMA
+# kernels: GCC contracts by default, after inlining, so the bits of a result would depend on
+# what was inlined where (docs/architecture.md, Floating point).
+add_compile_options(-ffp-contract=off)
+
 # The Python module is a shared object that links the static libraries: they need -fPIC.
+# -fno-semantic-interposition: the libraries' own functions stay inlinable inside them.
 if(HALE_BUILD_PYTHON)
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fno-semantic-interposition)
 endif()
 
 # Warning and sanitizer flags shared by every target of the project.

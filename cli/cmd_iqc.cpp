@@ -56,9 +56,16 @@ int run_iqc(const std::vector<std::string>& args) {
       "threads", po::value(&threads), "OpenMP threads for the optimiser population")(
       "set", po::value(&sets)->composing(), "override a problem value: key.path=value")(
       "json", "print a JSON record instead of a summary")(
+      "nominal", "analyse the nominal system (Delta = 0: the plant from d to e) exactly")(
       "write-example", po::value(&example_dir),
       "write the 20-state LTV example problem into a folder and exit");
-  if (!hale::cli::parse_options("iqc", "--problem FILE [options]", desc, args, vm)) return 0;
+  if (!hale::cli::parse_options("iqc",
+                                "--problem FILE [options]\n\n"
+                                "The problem file, the system file (.mat) and every key with its "
+                                "default: docs/iqc-problem-format.md;\nthe method and its "
+                                "measurements: docs/iqc.md.",
+                                desc, args, vm))
+    return 0;
   // An option that would be ignored is an error: it cannot have meant nothing.
   if (!example_dir.empty() && vm.size() > 1)
     throw hale::InputError("hale iqc: --write-example DIR takes no other options");
@@ -75,6 +82,10 @@ int run_iqc(const std::vector<std::string>& args) {
     throw hale::InputError("hale iqc: give --sweep-bound or --sweep-horizon, not both");
   if (bound_given && !sweep_bound.empty())
     throw hale::InputError("hale iqc: give --bound or --sweep-bound, not both");
+  const bool nominal = vm.count("nominal") > 0;
+  if (nominal && (bound_given || !sweep_bound.empty()))
+    throw hale::InputError(
+        "hale iqc: --nominal analyses Delta = 0; it takes no --bound or --sweep-bound");
   if (!worst_out.empty() && (!sweep_bound.empty() || !sweep_horizon.empty()))
     throw hale::InputError("hale iqc: --worst-case-out needs a single analysis, not a sweep");
   if (!worst_out.empty()) hale::check_output_file_option(worst_out, "--worst-case-out");
@@ -85,6 +96,9 @@ int run_iqc(const std::vector<std::string>& args) {
   if (threads > 0) base.settings.optimizer.threads = threads;
   if (bound_given || !sweep_bound.empty()) hale::app::require_settable_bound(base, problem_file);
   if (bound_given) base.uncertainty.set_bound(bound);
+  // The uncertainty channels dropped: the nominal gain d -> e, exactly (Gramian), with the
+  // problem's settings.
+  if (nominal) base = hale::iqc::nominal_part(base);
 
   const bool json = vm.count("json") > 0;
   if (sweep_bound.empty() && sweep_horizon.empty()) {

@@ -40,12 +40,12 @@ std::string printable(const std::string& text) {
 }
 
 std::string compose(const std::string& file, const std::string& key, const std::string& value,
-                    const std::string& expected, int line) {
+                    const std::string& expected, int line, const char* noun) {
   // ostringstream rather than string concatenation: GCC 12 reports a false -Wrestrict there.
   std::ostringstream msg;
   msg << (file.empty() ? std::string("<input>") : file);
   if (line >= 0) msg << ':' << line;
-  if (!key.empty()) msg << ": key '" << key << '\'';
+  if (!key.empty()) msg << ": " << noun << " '" << key << '\'';
   if (!value.empty()) msg << ": got '" << printable(value) << '\'';
   if (!expected.empty()) msg << ", expected " << expected;
   return msg.str();
@@ -54,9 +54,20 @@ std::string compose(const std::string& file, const std::string& key, const std::
 
 InputError::InputError(std::string file, std::string key, std::string value, std::string expected,
                        int line)
-    : std::runtime_error(printable(compose(file, key, value, expected, line))),
+    : InputError(std::move(file), std::move(key), std::move(value), std::move(expected), line,
+                 "key") {}
+
+InputError::InputError(std::string file, std::string key, std::string value, std::string expected,
+                       int line, const char* noun)
+    : std::runtime_error(printable(compose(file, key, value, expected, line, noun))),
       file_(std::move(file)),
       key_(std::move(key)) {}
+
+InputError InputError::in_variable(std::string file, std::string variable, std::string value,
+                                   std::string expected) {
+  return {std::move(file), std::move(variable), std::move(value), std::move(expected), -1,
+          "variable"};
+}
 
 InputError::InputError(const std::string& message) : std::runtime_error(printable(message)) {}
 

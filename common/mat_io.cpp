@@ -3,10 +3,16 @@
 #include <matio.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <memory>
+#include <optional>
 #include <set>
+#include <type_traits>
+#include <unistd.h>
 #include <zlib.h>  // matio's own dependency (its pkg-config libraries include -lz)
 
 #include "common/csv.hpp"
@@ -36,11 +42,13 @@ std::string char_data(const matvar_t* v, const std::string& file, const std::str
   } else if (v->data_type == MAT_T_UINT16 || v->data_type == MAT_T_UTF16) {
     const auto* d = static_cast<const std::uint16_t*>(v->data);
     for (std::size_t i = 0; i < n; ++i) {
-      if (d[i] > 127) throw InputError(file, name, "non-ASCII character", "ASCII channel names");
+      if (d[i] > 127)
+        throw InputError::in_variable(file, name, "non-ASCII character", "ASCII channel names");
       out.push_back(static_cast<char>(d[i]));
     }
   } else {
-    throw InputError(file, name, "char data of an unsupported encoding", "8- or 16-bit text");
+    throw InputError::in_variable(file, name, "char data of an unsupported encoding",
+                                  "8- or 16-bit text");
   }
   return out;
 }
@@ -75,9 +83,10 @@ std::vector<std::string> read_cell_strings(matvar_t* v, const std::string& file,
     matvar_t* c = Mat_VarGetCell(v, static_cast<int>(i));
     const std::string key = name + "{" + std::to_string(i + 1) + "}";
     if (c == nullptr || c->class_type != MAT_C_CHAR)
-      throw InputError(file, key, "not a char array", "a cell array of strings");
+      throw InputError::in_variable(file, key, "not a char array", "a cell array of strings");
     const auto rows = read_char_matrix(c, file, key);
-    if (rows.size() > 1) throw InputError(file, key, "a char matrix", "one string per cell");
+    if (rows.size() > 1)
+      throw InputError::in_variable(file, key, "a char matrix", "one string per cell");
     out.push_back(rows.empty() ? std::string() : rows.front());
   }
   return out;
@@ -189,47 +198,97 @@ std::string dims_text(const std::vector<std::size_t>& dims) {
   return s;
 }
 
+// One variable of a file: its name, where its element lies, and why it is not read (empty: read).
+struct ScannedVariable {
+  std::string name;
+  std::string skipped;
+  std::size_t offset = 0;  // of its tag in the file
+  std::size_t bytes = 0;   // tag and data
+};
+
+// Real numeric arrays that are read, as doubles: double, single and integer classes (SciPy saves
+// a Python integer as int64). Logical, complex and sparse arrays are not.
+bool read_as_numbers(int cls, bool complex, bool logical) {
+  if (complex || logical) return false;
+  switch (cls) {
+    case MAT_C_DOUBLE:
+    case MAT_C_SINGLE:
+    case MAT_C_INT8:
+    case MAT_C_UINT8:
+    case MAT_C_INT16:
+    case MAT_C_UINT16:
+    case MAT_C_INT32:
+    case MAT_C_UINT32:
+    case MAT_C_INT64:
+    case MAT_C_UINT64:
+      return true;
+    default:
+      return false;
+  }
+}
+
+std::string class_text(int cls, bool complex, bool logical) {
+  if (logical) return "a logical array";
+  if (complex) return "a complex array";
+  switch (cls) {
+    case MAT_C_CELL:
+      return "a cell array that holds more than text";
+    case MAT_C_STRUCT:
+      return "a struct";
+    case MAT_C_OBJECT:
+      return "an object";
+    case MAT_C_SPARSE:
+      return "a sparse array";
+    case MAT_C_FUNCTION:
+      return "a function handle";
+    default:
+      return "a variable of class " + std::to_string(cls);
+  }
+}
+
 class MatScanner {
  public:
   MatScanner(const std::string& bytes, std::string path) : bytes_(bytes), path_(std::move(path)) {}
 
-  // The variable names in file order; an InputError for anything matio would misread.
-  std::vector<std::string> scan() {
+  // The variables in file order; an InputError for anything matio would misread.
+  std::vector<ScannedVariable> scan() {
     const std::size_t size = bytes_.size();
     const auto* data = reinterpret_cast<const unsigned char*>(bytes_.data());
     if (size < 128)
-      throw InputError(path_, "", std::to_string(size) + " bytes",
-                       "a MATLAB v5 .mat file (a 128-byte header, then the variables)");
+      throw InputError::in_variable(
+          path_, "", std::to_string(size) + " bytes",
+          "a MATLAB v5 .mat file (a 128-byte header, then the variables)");
     const bool little = data[126] == 'I' && data[127] == 'M';
     const bool big = data[126] == 'M' && data[127] == 'I';
     if (!little && !big)
-      throw InputError(path_, "", "no MATLAB v5 header",
-                       "a MATLAB v5 .mat file (save -v7 or -v6, scipy.io.savemat)");
+      throw InputError::in_variable(path_, "", "no MATLAB v5 header",
+                                    "a MATLAB v5 .mat file (save -v7 or -v6, scipy.io.savemat)");
     const ByteView file(data, size, big);
     const unsigned version =
         big ? (unsigned{data[124]} << 8) | data[125] : (unsigned{data[125]} << 8) | data[124];
     if (version == 0x0200)
-      throw InputError(path_, "", "a MATLAB v7.3 (HDF5) file",
-                       "a MATLAB v5 file (save with -v7 or -v6, not -v7.3)");
+      throw InputError::in_variable(path_, "", "a MATLAB v7.3 (HDF5) file",
+                                    "a MATLAB v5 file (save with -v7 or -v6, not -v7.3)");
     if (version != 0x0100)
-      throw InputError(path_, "", "header version " + std::to_string(version),
-                       "a MATLAB v5 .mat file (version 256)");
-    std::vector<std::string> names;
+      throw InputError::in_variable(path_, "", "header version " + std::to_string(version),
+                                    "a MATLAB v5 .mat file (version 256)");
+    std::vector<ScannedVariable> vars;
     std::set<std::string> seen;
     std::size_t pos = 128;
     while (pos < size) {
-      const std::string label = "variable " + std::to_string(names.size() + 1);
+      const std::string label = "#" + std::to_string(vars.size() + 1);  // unnamed yet
       const std::size_t left = size - pos;
       if (left < 8)
-        throw InputError(path_, label, std::to_string(left) + " bytes after the last variable",
-                         "a complete variable (the file is truncated)");
+        throw InputError::in_variable(path_, label,
+                                      std::to_string(left) + " bytes after the last variable",
+                                      "a complete variable (the file is truncated)");
       const std::uint32_t type = file.u32(pos);
       const std::size_t n = file.u32(pos + 4);
       if (n > left - 8)
-        throw InputError(path_, label,
-                         std::to_string(n) + " bytes declared, " + std::to_string(left - 8) +
-                             " left in the file",
-                         "a complete variable (the file is truncated)");
+        throw InputError::in_variable(path_, label,
+                                      std::to_string(n) + " bytes declared, " +
+                                          std::to_string(left - 8) + " left in the file",
+                                      "a complete variable (the file is truncated)");
       std::string inflated;
       ByteView matrix = file.sub(pos + 8, n);
       if (type == MAT_T_COMPRESSED) {
@@ -237,21 +296,26 @@ class MatScanner {
         const ByteView inner(reinterpret_cast<const unsigned char*>(inflated.data()),
                              inflated.size(), big);
         Element e;
-        if (!element_at(inner, 0, e) || e.type != MAT_T_MATRIX)
-          throw InputError(path_, label, "compressed data that is not one array",
-                           "a well-formed MATLAB v5 variable (the file is corrupt)");
+        if (!compressed_matrix_at(inner, e))
+          throw InputError::in_variable(path_, label, "compressed data that is not one array",
+                                        "a well-formed MATLAB v5 variable (the file is corrupt)");
         matrix = inner.sub(e.data, e.size);
       } else if (type != MAT_T_MATRIX) {
-        throw InputError(path_, label, "an element of type " + std::to_string(type),
-                         "a MATLAB array (miMATRIX or miCOMPRESSED): the file is corrupt");
+        throw InputError::in_variable(
+            path_, label, "an element of type " + std::to_string(type),
+            "a MATLAB array (miMATRIX or miCOMPRESSED): the file is corrupt");
       }
-      const std::string name = scan_array(matrix, label, false);
-      if (!seen.insert(name).second)
-        throw InputError(path_, name, "a second variable '" + name + "'", "each variable once");
-      names.push_back(name);
+      compressed_ = type == MAT_T_COMPRESSED;
+      ScannedVariable v = scan_array(matrix, label, false);
+      if (!seen.insert(v.name).second)
+        throw InputError::in_variable(path_, v.name, "a second variable '" + v.name + "'",
+                                      "each variable once");
+      v.offset = pos;
+      v.bytes = 8 + n;
+      vars.push_back(std::move(v));
       pos += 8 + n;
     }
-    return names;
+    return vars;
   }
 
  private:
@@ -279,24 +343,25 @@ class MatScanner {
     }
     inflateEnd(&z);
     if (over)
-      throw InputError(
+      throw InputError::in_variable(
           path_, label,
           "more than " + std::to_string(kMaxMatInflatedBytes) + " bytes of data once inflated",
           "at most that much in a file (a compressed file is bounded like one "
           "that is not)");
     if (rc != Z_STREAM_END)
-      throw InputError(path_, label, "compressed data that does not inflate",
-                       "a complete compressed variable (the file is truncated or corrupt)");
+      throw InputError::in_variable(
+          path_, label, "compressed data that does not inflate",
+          "a complete compressed variable (the file is truncated or corrupt)");
     inflated_bytes_ += out.size();
     return out;
   }
 
-  // Checks one array (the contents of a miMATRIX element) and returns its name.
-  std::string scan_array(const ByteView& m, const std::string& hint, bool in_cell) {
+  // Checks one array (the contents of a miMATRIX element): its name and whether it is read.
+  ScannedVariable scan_array(const ByteView& m, const std::string& hint, bool in_cell) {
     Element flags, dims, name;
     auto corrupt = [&](const std::string& label, const std::string& what) {
-      throw InputError(path_, label, what,
-                       "a well-formed MATLAB v5 variable (the file is corrupt)");
+      throw InputError::in_variable(path_, label, what,
+                                    "a well-formed MATLAB v5 variable (the file is corrupt)");
     };
     if (!element_at(m, 0, flags) || (flags.type != MAT_T_UINT32 && flags.type != MAT_T_INT32) ||
         flags.size != 8)
@@ -304,6 +369,7 @@ class MatScanner {
     const std::uint32_t f = m.u32(flags.data);
     const auto cls = static_cast<int>(f & 0xffu);
     const bool complex = (f & 0x0800u) != 0;
+    const bool logical = (f & 0x0200u) != 0;
     if (!element_at(m, flags.next, dims) || dims.type != MAT_T_INT32 || dims.size % 4 != 0 ||
         dims.size < 8)
       corrupt(hint, "unreadable dimensions");
@@ -336,14 +402,21 @@ class MatScanner {
       const bool matches =
           !overflow && entries <= held && (at_least ? true : held == entries * width);
       if (!matches)
-        throw InputError(path_, label,
-                         dims_text(d) + " (" + count + " entries) holding " + std::to_string(held) +
-                             " bytes of data",
-                         "data matching the dimensions (the file is corrupt)");
+        throw InputError::in_variable(path_, label,
+                                      dims_text(d) + " (" + count + " entries) holding " +
+                                          std::to_string(held) + " bytes of data",
+                                      "data matching the dimensions (the file is corrupt)");
     };
     if (in_cell && cls != MAT_C_CHAR)
-      throw InputError(path_, hint, "not a char array", "a cell array of strings");
-    if (cls == MAT_C_DOUBLE && !complex) {
+      throw InputError::in_variable(path_, hint, "not a char array", "a cell array of strings");
+    ScannedVariable out{var_name, "", 0, 0};
+    if (!in_cell && !read_as_numbers(cls, complex, logical) && cls != MAT_C_CHAR &&
+        (cls != MAT_C_CELL || !cells_are_text(m, name.next, entries, overflow))) {
+      // Not read, so not checked further: only its extent in the file (checked by scan()).
+      out.skipped = class_text(cls, complex, logical);
+      return out;
+    }
+    if (read_as_numbers(cls, complex, logical)) {
       const std::size_t width = has_body ? numeric_width(body.type) : 1;
       if (width == 0) corrupt(label, "numbers of storage type " + std::to_string(body.type));
       check_body(width, false);
@@ -359,28 +432,73 @@ class MatScanner {
       for (std::uint64_t k = 0; !overflow && k < entries; ++k) {
         const std::string cell = label + "{" + std::to_string(k + 1) + "}";
         Element e;
-        if (!element_at(m, at, e) || e.type != MAT_T_MATRIX)
-          corrupt(cell, "a missing or unreadable cell");
+        if (!cell_at(m, at, e)) corrupt(cell, "a missing or unreadable cell");
         scan_array(m.sub(e.data, e.size), cell, true);
         at = e.next;
       }
       if (overflow) corrupt(label, dims_text(d) + " cells");
-    } else {
-      throw InputError(path_, label, "a variable of another class (struct, integer, complex, ...)",
-                       "a real double array or a list of strings");
     }
     // Consistent, and still more than any system file needs (integer-valued doubles stored as
     // bytes, or a compressed variable).
     if (entries > kMaxMatEntries - entries_)
-      throw InputError(
+      throw InputError::in_variable(
           path_, label, dims_text(d) + " (" + count + " entries)",
           "at most " + std::to_string(kMaxMatEntries) + " entries in all the variables of a file");
     entries_ += static_cast<std::size_t>(entries);
-    return var_name;
+    return out;
+  }
+
+  // A cell array all of whose cells are char arrays (looked at, not checked: scan_array checks
+  // them when the cell is read).
+  bool cells_are_text(const ByteView& m, std::size_t at, std::uint64_t entries,
+                      bool overflow) const {
+    if (overflow) return true;  // refused as corrupt by the caller
+    for (std::uint64_t k = 0; k < entries; ++k) {
+      Element e, flags;
+      if (!cell_at(m, at, e)) return true;  // corrupt: refused by the caller
+      const ByteView cell = m.sub(e.data, e.size);
+      if (!element_at(cell, 0, flags) || flags.size != 8) return true;
+      if ((cell.u32(flags.data) & 0xffu) != MAT_C_CHAR) return false;
+      at = e.next;
+    }
+    return true;
+  }
+
+  // The array inside a compressed variable. matio (1.5.23) declares each cell of a compressed
+  // cell array 8 bytes longer than it writes (the padding of an empty name: 64 bytes declared,
+  // 56 written for a short string), and the array so many bytes longer than the stream holds:
+  // matio and SciPy read such files, so the array may declare more than the stream holds.
+  static bool compressed_matrix_at(const ByteView& inner, Element& e) {
+    if (element_at(inner, 0, e)) return e.type == MAT_T_MATRIX;
+    if (inner.size() < 8 || (inner.u32(0) >> 16) != 0 || inner.u32(0) != MAT_T_MATRIX) return false;
+    e.type = MAT_T_MATRIX;
+    e.data = 8;
+    e.size = inner.size() - 8;
+    e.next = inner.size();
+    return true;
+  }
+
+  // A cell at `at`: a miMATRIX element. Inside a compressed variable its extent is that of its
+  // own parts (flags, dimensions, name, data), which may be less than it declares (above).
+  bool cell_at(const ByteView& m, std::size_t at, Element& e) const {
+    if (!compressed_) return element_at(m, at, e) && e.type == MAT_T_MATRIX;
+    if (at > m.size() || m.size() - at < 8 || m.u32(at) != MAT_T_MATRIX) return false;
+    const std::size_t declared = m.u32(at + 4);
+    const ByteView body = m.sub(at + 8, std::min(declared, m.size() - at - 8));
+    std::size_t end = 0;
+    Element part;
+    for (int k = 0; k < 4 && element_at(body, end, part); ++k) end = part.next;
+    if (end == 0) return false;
+    e.type = MAT_T_MATRIX;
+    e.data = at + 8;
+    e.size = end;
+    e.next = e.data + end;
+    return true;
   }
 
   const std::string& bytes_;
   std::string path_;
+  bool compressed_ = false;  // the variable being scanned is compressed
   std::size_t entries_ = 0;
   std::size_t inflated_bytes_ = 0;
 };
@@ -432,50 +550,148 @@ MatArray MatArray::from_pages(const std::vector<Eigen::MatrixXd>& pages_in) {
 
 const MatArray& MatContents::array(const std::string& name, const std::string& file) const {
   const auto it = arrays.find(name);
-  if (it == arrays.end()) throw InputError(file, name, "<missing>", "a double array");
-  return it->second;
+  if (it != arrays.end()) return it->second;
+  const auto not_read = skipped.find(name);
+  throw InputError::in_variable(file, name,
+                                not_read == skipped.end() ? "<missing>" : not_read->second,
+                                "a real numeric array");
 }
+
+namespace {
+
+// The entries of a real numeric array of any class read_as_numbers accepts, as doubles; an integer
+// beyond 2^53 would not be one exactly and is refused.
+std::vector<double> numbers_of(const matvar_t* v, std::size_t n, const std::string& path,
+                               const std::string& name) {
+  std::vector<double> out(n);
+  if (n == 0) return out;
+  if (v->data == nullptr) throw InputError::in_variable(path, name, "unreadable data", "numbers");
+  auto convert = [&](const auto* d) {
+    using T = std::remove_cvref_t<decltype(d[0])>;
+    for (std::size_t i = 0; i < n; ++i) {
+      if constexpr (std::is_integral_v<T> && sizeof(T) == 8) {
+        // Checked as integers: 2^53 + 1 would round to 2^53 as a double.
+        constexpr std::uint64_t kExact = std::uint64_t{1} << 53;
+        std::uint64_t magnitude = static_cast<std::uint64_t>(d[i]);
+        if constexpr (std::is_signed_v<T>)
+          if (d[i] < 0) magnitude = std::uint64_t{0} - magnitude;
+        if (magnitude > kExact)
+          throw InputError::in_variable(path, name, std::to_string(d[i]),
+                                        "integers of magnitude at most 2^53 (exact as doubles)");
+      }
+      out[i] = static_cast<double>(d[i]);
+    }
+  };
+  switch (v->class_type) {
+    case MAT_C_DOUBLE:
+      convert(static_cast<const double*>(v->data));
+      break;
+    case MAT_C_SINGLE:
+      convert(static_cast<const float*>(v->data));
+      break;
+    case MAT_C_INT8:
+      convert(static_cast<const std::int8_t*>(v->data));
+      break;
+    case MAT_C_UINT8:
+      convert(static_cast<const std::uint8_t*>(v->data));
+      break;
+    case MAT_C_INT16:
+      convert(static_cast<const std::int16_t*>(v->data));
+      break;
+    case MAT_C_UINT16:
+      convert(static_cast<const std::uint16_t*>(v->data));
+      break;
+    case MAT_C_INT32:
+      convert(static_cast<const std::int32_t*>(v->data));
+      break;
+    case MAT_C_UINT32:
+      convert(static_cast<const std::uint32_t*>(v->data));
+      break;
+    case MAT_C_INT64:
+      convert(static_cast<const std::int64_t*>(v->data));
+      break;
+    case MAT_C_UINT64:
+      convert(static_cast<const std::uint64_t*>(v->data));
+      break;
+    default:
+      throw InputError::in_variable(path, name, "unreadable data", "numbers");
+  }
+  return out;
+}
+
+// A copy of the file without the variables that are not read, for matio: it would parse them
+// (a struct's fields, a sparse array's indices) although the scanner has not checked them.
+class FilteredCopy {
+ public:
+  FilteredCopy(const std::string& bytes, const std::vector<ScannedVariable>& vars) {
+    std::string kept = bytes.substr(0, 128);
+    for (const ScannedVariable& v : vars)
+      if (v.skipped.empty()) kept.append(bytes, v.offset, v.bytes);
+    std::string pattern = (std::filesystem::temp_directory_path() / "hale-mat-XXXXXX").string();
+    const int fd = mkstemp(pattern.data());
+    if (fd < 0) throw InputError(pattern + ": cannot create a temporary file");
+    path_ = pattern;
+    const bool written = ::write(fd, kept.data(), kept.size()) == static_cast<ssize_t>(kept.size());
+    ::close(fd);
+    if (!written) throw InputError(path_ + ": cannot write a temporary file");
+  }
+  ~FilteredCopy() {
+    std::error_code ignored;
+    std::filesystem::remove(path_, ignored);
+  }
+  FilteredCopy(const FilteredCopy&) = delete;
+  FilteredCopy& operator=(const FilteredCopy&) = delete;
+  [[nodiscard]] const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+}  // namespace
 
 MatContents read_mat_file(const std::string& path) {
   // Refuses a missing path, a folder or device and an oversized file, and records the read.
   const std::string bytes = read_input_file(path);
-  const std::vector<std::string> names = MatScanner(bytes, path).scan();
-  MatHandle mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
-  if (!mat) throw InputError(path + ": cannot open as a MATLAB .mat file");
+  const std::vector<ScannedVariable> vars = MatScanner(bytes, path).scan();
   MatContents out;
+  std::vector<std::string> names;
+  for (const ScannedVariable& v : vars) {
+    if (v.skipped.empty()) {
+      names.push_back(v.name);
+    } else {
+      out.skipped[v.name] = v.skipped;
+    }
+  }
+  std::optional<FilteredCopy> copy;
+  if (!out.skipped.empty()) copy.emplace(bytes, vars);
+  MatHandle mat(Mat_Open(copy ? copy->path().c_str() : path.c_str(), MAT_ACC_RDONLY));
+  if (!mat) throw InputError(path + ": cannot open as a MATLAB .mat file");
   std::size_t count = 0;
   while (count < names.size()) {
     VarHandle v(Mat_VarReadNext(mat.get()));
     // matio ends the list at a variable it cannot read: that would drop it silently.
     const std::string name = v && v->name ? v->name : "";
     if (!v || name != names[count])
-      throw InputError(path, names[count], "a variable matio cannot read",
-                       "a readable MATLAB v5 variable (the file is corrupt or changed while read)");
+      throw InputError::in_variable(
+          path, names[count], "a variable matio cannot read",
+          "a readable MATLAB v5 variable (the file is corrupt or changed while read)");
     ++count;
     if (v->class_type == MAT_C_CHAR) {
       out.strings[name] = read_char_matrix(v.get(), path, name);
     } else if (v->class_type == MAT_C_CELL) {
       out.strings[name] = read_cell_strings(v.get(), path, name);
-    } else if (v->class_type == MAT_C_DOUBLE && !v->isComplex && !v->isLogical) {
+    } else {  // a real numeric array (the scanner let nothing else through)
       if (v->rank < 2 || v->rank > 3)
-        throw InputError(path, name, "an array of rank " + std::to_string(v->rank),
-                         "a 2-D or 3-D double array");
+        throw InputError::in_variable(path, name, "an array of rank " + std::to_string(v->rank),
+                                      "a 2-D or 3-D array");
       MatArray a;
       std::size_t n = 1;
       for (int i = 0; i < v->rank; ++i) {
         a.dims.push_back(v->dims[i]);
         n *= v->dims[i];
       }
-      if (n > 0) {
-        if (v->data == nullptr || v->data_type != MAT_T_DOUBLE)
-          throw InputError(path, name, "unreadable data", "a double array");
-        const auto* d = static_cast<const double*>(v->data);
-        a.values.assign(d, d + n);
-      }
+      a.values = numbers_of(v.get(), n, path, name);
       out.arrays[name] = std::move(a);
-    } else {
-      throw InputError(path, name, "a variable of another class (struct, integer, complex, ...)",
-                       "a real double array or a list of strings");
     }
   }
   return out;

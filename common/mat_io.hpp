@@ -40,25 +40,30 @@ struct MatArray {
 inline constexpr std::size_t kMaxMatEntries = std::size_t{1} << 25;
 inline constexpr std::size_t kMaxMatInflatedBytes = std::size_t{256} << 20;
 
-// The variables of one .mat file: numeric arrays and string lists, by name.
+// The variables of one .mat file: numeric arrays and string lists, by name, and the variables
+// that were not read (name -> what they are: "a struct", "a logical array", ...).
 struct MatContents {
   std::map<std::string, MatArray> arrays;
   std::map<std::string, std::vector<std::string>> strings;
+  std::map<std::string, std::string> skipped;
 
   [[nodiscard]] bool has_array(const std::string& name) const { return arrays.count(name) > 0; }
   [[nodiscard]] bool has_strings(const std::string& name) const { return strings.count(name) > 0; }
-  // The named array; an InputError naming `file` and the variable if it is absent.
+  // The named array; an InputError naming `file` and the variable (and what it is, if it was
+  // not read) if it is absent.
   [[nodiscard]] const MatArray& array(const std::string& name, const std::string& file) const;
 };
 
-// Reads every double array (real, rank 2 or 3) and every string list (cell array of char
-// vectors, or a char matrix whose rows are the strings, trailing blanks removed). Other
-// variables (structs, integers, complex, sparse) are an InputError naming the variable, so a
-// file cannot be half-understood silently. The file goes through read_input_file first (a
-// regular file within the input-file limit, recorded for resume fingerprints), and its structure
-// is checked against its bytes before matio reads it: a truncated or corrupt file, a header whose
-// dimensions do not match its data, a repeated variable name or more than kMaxMatEntries entries
-// is an InputError naming the file and the variable, before anything is allocated for it.
+// Reads every real numeric array of rank 2 or 3 as doubles (double, single and integer classes;
+// an integer beyond 2^53 is an InputError) and every string list (cell array of char vectors, or
+// a char matrix whose rows are the strings, trailing blanks removed). Variables of other classes
+// (structs, logical, complex, sparse, cells of other things) are not read: they are listed in
+// `skipped`, and a reader that needs one of them says what it found. The file goes through
+// read_input_file first (a regular file within the input-file limit, recorded for resume
+// fingerprints), and its structure is checked against its bytes before matio reads it: a truncated
+// or corrupt file, a header whose dimensions do not match its data, a repeated variable name or
+// more than kMaxMatEntries entries is an InputError naming the file and the variable, before
+// anything is allocated for it.
 MatContents read_mat_file(const std::string& path);
 
 // Writes a MATLAB v5 file through a temporary file renamed into place.

@@ -100,7 +100,8 @@ YAML::Node load_yaml_file(const std::string& path) {
   try {
     root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+    throw InputError(path + ":" + std::to_string(e.mark.line + 1) +
+                     ": YAML syntax error: " + e.msg);
   } catch (const YAML::Exception& e) {
     throw InputError(path + ": YAML error: " + e.msg);
   }
@@ -110,8 +111,7 @@ YAML::Node load_yaml_file(const std::string& path) {
 
 Override parse_override(const std::string& text) {
   const auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw InputError("--set", "", text, "key.path=value");
+  if (eq == std::string::npos || eq == 0) throw InputError("--set", "", text, "key.path=value");
   return {text.substr(0, eq), text.substr(eq + 1)};
 }
 
@@ -135,14 +135,46 @@ void apply_override(YAML::Node root, const Override& item, const std::string& fi
   if ((target.IsMap() && !value.IsMap()) || (target.IsSequence() && !value.IsSequence()) ||
       (target.IsScalar() && !value.IsScalar()))
     throw InputError(file, item.path, item.value,
-                     target.IsMap() ? "a map value ({key: value, ...})"
-                                    : (target.IsSequence() ? "a list value ([a, b, ...])" : "a scalar value"));
+                     target.IsMap()
+                         ? "a map value ({key: value, ...})"
+                         : (target.IsSequence() ? "a list value ([a, b, ...])" : "a scalar value"));
   // Assigning through a reset node replaces the value inside the tree.
   target = value;
 }
 
 void apply_overrides(YAML::Node root, const Overrides& items, const std::string& file) {
   for (const auto& o : items) apply_override(root, o, file);
+}
+
+void apply_overrides(YAML::Node root, const Overrides& items, const std::string& file,
+                     const std::vector<std::string>& optional_sections) {
+  for (const auto& o : items) {
+    const std::vector<std::string> parts = split_path(o.path);
+    const bool optional =
+        !parts.empty() && std::find(optional_sections.begin(), optional_sections.end(),
+                                    parts.front()) != optional_sections.end();
+    // The first missing key of the path, in maps only (list indices are never created).
+    YAML::Node cur = root;
+    std::size_t k = 0;
+    for (; optional && k < parts.size() && cur.IsMap() && cur[parts[k]].IsDefined(); ++k)
+      cur.reset(cur[parts[k]]);
+    if (!optional || k == parts.size() || !cur.IsMap()) {
+      apply_override(root, o, file);  // every key exists, or the usual error
+      continue;
+    }
+    YAML::Node value;
+    try {
+      value = YAML::Load(o.value);
+    } catch (const YAML::ParserException&) {
+      throw InputError(file, o.path, o.value, "a YAML value");
+    }
+    for (std::size_t j = parts.size() - 1; j > k; --j) {
+      YAML::Node wrap(YAML::NodeType::Map);
+      wrap[parts[j]] = value;
+      value = wrap;
+    }
+    cur[parts[k]] = value;
+  }
 }
 
 double number_at_path(const YAML::Node& root, const std::string& path, const std::string& file) {
@@ -154,8 +186,8 @@ double number_at_path(const YAML::Node& root, const std::string& path, const std
     }
   } catch (const YAML::Exception&) {
   }
-  throw InputError(file, path, describe(n), "a finite number of magnitude at most " + describe_limit(),
-                   line_of(n));
+  throw InputError(file, path, describe(n),
+                   "a finite number of magnitude at most " + describe_limit(), line_of(n));
 }
 
 std::string folder_of(const std::string& file) {
@@ -310,8 +342,7 @@ std::string YamlMap::choice(const std::string& key,
   fail(key, v, "one of: " + list);
 }
 
-std::string YamlMap::choice(const std::string& key,
-                            std::initializer_list<std::string_view> allowed,
+std::string YamlMap::choice(const std::string& key, std::initializer_list<std::string_view> allowed,
                             const std::string& fallback) const {
   return has(key) ? choice(key, allowed) : fallback;
 }
@@ -337,9 +368,7 @@ std::vector<double> YamlMap::numbers(const std::string& key) const {
   return out;
 }
 
-YamlMap YamlMap::map(const std::string& key) const {
-  return {required(key), file_, key_path(key)};
-}
+YamlMap YamlMap::map(const std::string& key) const { return {required(key), file_, key_path(key)}; }
 
 YamlList YamlMap::list(const std::string& key) const {
   return {required(key), file_, key_path(key)};
@@ -361,8 +390,7 @@ void YamlMap::allow_only(std::initializer_list<std::string_view> keys) const {
       list += (list.empty() ? "" : ", ") + std::string(a);
     }
     if (!ok)
-      throw InputError(file_, key_path(k), "<unknown key>", "one of: " + list,
-                       line_of(kv.first));
+      throw InputError(file_, key_path(k), "<unknown key>", "one of: " + list, line_of(kv.first));
   }
 }
 

@@ -32,6 +32,12 @@ Overrides overrides_with_prefix(const Overrides& all, std::string_view prefix);
 // keys, so a typo cannot pass silently).
 void apply_override(YAML::Node root, const Override& item, const std::string& file);
 void apply_overrides(YAML::Node root, const Overrides& items, const std::string& file);
+// The same, except that an override under one of `optional_sections` (top-level keys whose
+// contents have documented defaults, e.g. "optimizer") may create the keys it names: the caller's
+// reader must check every key of those sections (YamlMap::allow_only), so that a typo is still an
+// InputError naming it.
+void apply_overrides(YAML::Node root, const Overrides& items, const std::string& file,
+                     const std::vector<std::string>& optional_sections);
 
 // Reads the scalar at an existing dotted path (for "relative to nominal" dispersions).
 double number_at_path(const YAML::Node& root, const std::string& path, const std::string& file);
@@ -44,7 +50,7 @@ inline constexpr double kMaxInputMagnitude = 1e12;
 
 // A mapping node with its file and key path.
 class YamlMap {
-public:
+ public:
   YamlMap(YAML::Node node, std::string file, std::string path = "");
 
   [[nodiscard]] bool has(const std::string& key) const;
@@ -93,7 +99,7 @@ public:
   [[nodiscard]] int line() const;
   [[nodiscard]] const YAML::Node& node() const { return node_; }
 
-private:
+ private:
   [[nodiscard]] YAML::Node required(const std::string& key) const;
   YAML::Node node_;
   std::string file_;
@@ -102,14 +108,14 @@ private:
 
 // A sequence node with its file and key path.
 class YamlList {
-public:
+ public:
   YamlList(YAML::Node node, std::string file, std::string path);
   [[nodiscard]] std::size_t size() const { return node_.size(); }
   [[nodiscard]] YamlMap map(std::size_t i) const;
   [[nodiscard]] double number(std::size_t i) const;
   [[nodiscard]] const std::string& path() const { return path_; }
 
-private:
+ private:
   YAML::Node node_;
   std::string file_;
   std::string path_;

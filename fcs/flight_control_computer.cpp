@@ -50,6 +50,11 @@ bool winds_up(bool enabled, double effect, double saturation) {
   return enabled && effect * saturation > 0.0;
 }
 
+// One integrator step, within its limits, unless anti-windup drops it.
+void accumulate(double& integrator, double increment, double lo, double hi, bool dropped) {
+  if (!dropped) integrator = clamp(integrator + increment, lo, hi);
+}
+
 constexpr std::array<SignalInfo, kSignalCount> kSignalInfo = {{
     {"theta_cmd_rad", "rad"},
     {"phi_cmd_rad", "rad"},
@@ -104,203 +109,263 @@ void FlightControlComputer::initialize(const Measurements& meas, const PilotInpu
   signals_.fill(0.0);
 }
 
-SurfaceCommands FlightControlComputer::step(const Measurements& m, const PilotInput& p) {
-  const ControlLaws& L = *laws_;
-  const double t = L.sample_period_s;
+// One sample: filters, regimes, the autopilot, the three channels' laws (each with its bumpless
+// transfer), the output stage, the integrators, and the recorded signals.
+SurfaceCommands FlightControlComputer::step(const Measurements& meas, const PilotInput& pilot) {
   ++samples_;
-  if (!finite(m) || !finite(p)) {
+  if (!finite(meas) || !finite(pilot)) {
     input_fault_ = true;
     signals_[static_cast<int>(Signal::kInputFault)] = 1.0;
     return last_;
   }
   input_fault_ = false;
-
   // Sensor filters run in every mode, so that any engagement starts from settled signals.
-  const double v_f = L.discrete.veas.step(x_veas_, m.veas_mps);
-  const double hdot_f = L.discrete.climb_rate.step(x_climb_rate_, m.climb_rate_mps);
-  const double q_f = L.discrete.pitch_rate.step(x_pitch_rate_, m.pitch_rate_radps);
-  const double p_f = L.discrete.roll_rate.step(x_roll_rate_, m.roll_rate_radps);
-  const double r_f = L.discrete.yaw_rate.step(x_yaw_rate_, m.yaw_rate_radps);
-  const double r_w = L.discrete.washout.step(x_washout_, r_f);
+  const Filtered f = filter_sensors(meas);
+  const FlightPathCommand path =
+      pilot.mode == Mode::kManaged
+          ? pilot.managed
+          : FlightPathCommand{pilot.veas_ref_mps, pilot.climb_rate_ref_mps, pilot.climb_rate_given};
+  const Regimes r = regimes_of(pilot, path);
+  track_unengaged_shapers(r, meas, f);
+  const Errors e = autopilot(r, pilot, path, meas, f);
+  Laws laws{};
+  laws.elevator_rad = elevator_law(r, pilot, e, f);
+  laws.throttle = throttle_law(r, pilot, e);
+  lateral_laws(r, pilot, e, f, laws);
+  Saturations sat;
+  const SurfaceCommands out = output_stage(laws, sat);
+  integrate(r, e, sat);
+  end_sample(out, r, pilot, e, sat);
+  return out;
+}
 
-  const bool path = is_autopilot(p.mode);
-  const FlightPathCommand fp =
-      p.mode == Mode::kManaged
-          ? p.managed
-          : FlightPathCommand{p.veas_ref_mps, p.climb_rate_ref_mps, p.climb_rate_given};
-  const Regime pitch_regime = p.held                       ? Regime::kHeld
-                              : p.mode == Mode::kManual    ? Regime::kManual
-                              : p.mode == Mode::kAugmented ? Regime::kAugmented
-                                                           : Regime::kPath;
-  const Regime throttle_regime = p.held                          ? Regime::kHeld
-                                 : (path && fp.climb_rate_given) ? Regime::kClimb
-                                                                 : Regime::kManual;
-  const Regime lateral_regime = p.held                    ? Regime::kHeld
-                                : p.mode == Mode::kManual ? Regime::kManual
-                                                          : Regime::kActive;
-  auto closed = [](Regime r) { return r == Regime::kAugmented || r == Regime::kPath; };
-  const bool pitch_closed = closed(pitch_regime);
+FlightControlComputer::Filtered FlightControlComputer::filter_sensors(const Measurements& meas) {
+  const DiscreteFilters& d = laws_->discrete;
+  Filtered f{};
+  f.veas_mps = d.veas.step(x_veas_, meas.veas_mps);
+  f.climb_rate_mps = d.climb_rate.step(x_climb_rate_, meas.climb_rate_mps);
+  f.pitch_rate_radps = d.pitch_rate.step(x_pitch_rate_, meas.pitch_rate_radps);
+  f.roll_rate_radps = d.roll_rate.step(x_roll_rate_, meas.roll_rate_radps);
+  const double yaw_rate_radps = d.yaw_rate.step(x_yaw_rate_, meas.yaw_rate_radps);
+  f.yaw_rate_washed_radps = d.washout.step(x_washout_, yaw_rate_radps);
+  return f;
+}
 
-  // Command shapers not in use track the measurements, so that an engagement starts from the
-  // present state; the speed integrator starts empty on every entry into the autopilot.
-  if (!pitch_closed || !closed(pitch_regime_)) {
-    theta_cmd_ = m.pitch_rad;
+FlightControlComputer::Regimes FlightControlComputer::regimes_of(const PilotInput& pilot,
+                                                                 const FlightPathCommand& path) {
+  const bool autopilot = is_autopilot(pilot.mode);
+  Regimes r{};
+  r.pitch = pilot.held                       ? Regime::kHeld
+            : pilot.mode == Mode::kManual    ? Regime::kManual
+            : pilot.mode == Mode::kAugmented ? Regime::kAugmented
+                                             : Regime::kPath;
+  r.throttle = pilot.held                             ? Regime::kHeld
+               : (autopilot && path.climb_rate_given) ? Regime::kClimb
+                                                      : Regime::kManual;
+  r.lateral = pilot.held                    ? Regime::kHeld
+              : pilot.mode == Mode::kManual ? Regime::kManual
+                                            : Regime::kActive;
+  return r;
+}
+
+// Command shapers not in use track the measurements, so that an engagement starts from the
+// present state; the speed integrator starts empty on every entry into the autopilot.
+void FlightControlComputer::track_unengaged_shapers(const Regimes& r, const Measurements& meas,
+                                                    const Filtered& f) {
+  if (!pitch_closed(r.pitch) || !pitch_closed(pitch_regime_)) {
+    theta_cmd_ = meas.pitch_rad;
     q_ref_prev_ = 0.0;
   }
-  if (pitch_regime != Regime::kPath || pitch_regime_ != Regime::kPath) {
-    veas_ref_ = v_f;
+  if (r.pitch != Regime::kPath || pitch_regime_ != Regime::kPath) {
+    veas_ref_ = f.veas_mps;
     i_v_ = 0.0;
   }
-  if (throttle_regime != Regime::kClimb || throttle_regime_ != Regime::kClimb)
-    climb_rate_ref_ = hdot_f;
-  if (lateral_regime != Regime::kActive || lateral_regime_ != Regime::kActive)
-    phi_cmd_ = m.roll_rad;
+  if (r.throttle != Regime::kClimb || throttle_regime_ != Regime::kClimb)
+    climb_rate_ref_ = f.climb_rate_mps;
+  if (r.lateral != Regime::kActive || lateral_regime_ != Regime::kActive) phi_cmd_ = meas.roll_rad;
+}
 
-  // ---- Autopilot: climb-rate error, speed loop -> attitude command.
-  double e_h = 0.0;
-  if (throttle_regime == Regime::kClimb) {
-    climb_rate_ref_ =
-        rate_limit(fp.climb_rate_mps, climb_rate_ref_, L.climb.climb_rate_ref_rate_max_mps2 * t);
-    e_h = climb_rate_ref_ - hdot_f;
+// The autopilot (climb-rate error, speed loop -> attitude command) or the augmented mode's rate
+// command, then the attitude and bank errors of the inner loops.
+FlightControlComputer::Errors FlightControlComputer::autopilot(const Regimes& r,
+                                                               const PilotInput& pilot,
+                                                               const FlightPathCommand& path,
+                                                               const Measurements& meas,
+                                                               const Filtered& f) {
+  const ControlLaws& L = *laws_;
+  const double period_s = L.sample_period_s;
+  Errors e;
+  if (r.throttle == Regime::kClimb) {
+    climb_rate_ref_ = rate_limit(path.climb_rate_mps, climb_rate_ref_,
+                                 L.climb.climb_rate_ref_rate_max_mps2 * period_s);
+    e.climb_rate_mps = climb_rate_ref_ - f.climb_rate_mps;
   }
-  double e_v = 0.0;
-  double theta_saturation = 0.0;
-  double q_ref = 0.0;
   const CommandLimits& tc = L.pitch.theta_cmd;
-  if (pitch_regime == Regime::kPath) {
-    veas_ref_ = rate_limit(fp.veas_mps, veas_ref_, L.speed.veas_ref_rate_max_mps2 * t);
-    e_v = v_f - veas_ref_;  // fly faster -> pitch up
-    const double theta_raw = p.pitch_attitude_cmd_rad + L.speed.k_v_rad_per_mps * e_v + i_v_ +
-                             0.5 * t * L.speed.k_v_i_rad_per_m * e_v +
-                             L.climb.k_theta_rad_per_mps * e_h;
+  if (r.pitch == Regime::kPath) {
+    veas_ref_ = rate_limit(path.veas_mps, veas_ref_, L.speed.veas_ref_rate_max_mps2 * period_s);
+    e.veas_mps = f.veas_mps - veas_ref_;  // fly faster -> pitch up
+    const double theta_raw = pilot.pitch_attitude_cmd_rad + L.speed.k_v_rad_per_mps * e.veas_mps +
+                             i_v_ + 0.5 * period_s * L.speed.k_v_i_rad_per_m * e.veas_mps +
+                             L.climb.k_theta_rad_per_mps * e.climb_rate_mps;
     const double next =
-        rate_limit(clamp(theta_raw, tc.min, tc.max), theta_cmd_, tc.rate_max_per_s * t);
-    theta_saturation = excess_sign(theta_raw, next);
+        rate_limit(clamp(theta_raw, tc.min, tc.max), theta_cmd_, tc.rate_max_per_s * period_s);
+    e.theta_cmd_saturation = excess_sign(theta_raw, next);
     theta_cmd_ = next;
-  } else if (pitch_regime == Regime::kAugmented) {
+  } else if (r.pitch == Regime::kAugmented) {
     // Rate command: theta_cmd integrates the (limited) pitch-rate command, attitude hold at zero.
-    const double q_cmd = clamp(p.pitch_rate_cmd_radps, -tc.rate_max_per_s, tc.rate_max_per_s);
-    const double next = theta_cmd_ + 0.5 * t * (q_cmd + q_ref_prev_);
+    const double q_cmd = clamp(pilot.pitch_rate_cmd_radps, -tc.rate_max_per_s, tc.rate_max_per_s);
+    const double next = theta_cmd_ + 0.5 * period_s * (q_cmd + q_ref_prev_);
     theta_cmd_ = clamp(next, tc.min, tc.max);
-    theta_saturation = excess_sign(next, theta_cmd_);
+    e.theta_cmd_saturation = excess_sign(next, theta_cmd_);
     // At an attitude limit the rate feed-forward must stop pushing outwards too.
-    q_ref = (theta_saturation * q_cmd > 0.0) ? 0.0 : q_cmd;
-    q_ref_prev_ = q_ref;
+    e.q_ref_radps = (e.theta_cmd_saturation * q_cmd > 0.0) ? 0.0 : q_cmd;
+    q_ref_prev_ = e.q_ref_radps;
   }
+  e.theta_rad = theta_cmd_ - meas.pitch_rad;
+  if (r.lateral == Regime::kActive) {
+    const CommandLimits& pc = L.roll.phi_cmd;
+    phi_cmd_ = rate_limit(clamp(pilot.roll_cmd_rad, pc.min, pc.max), phi_cmd_,
+                          pc.rate_max_per_s * period_s);
+    e.phi_rad = phi_cmd_ - meas.roll_rad;
+  }
+  return e;
+}
 
-  // ---- Inner loop: rate command / attitude hold through the elevator.
-  const double e_theta = theta_cmd_ - m.pitch_rad;
-  auto pitch_law = [&] {
-    const double u_pitch = L.pitch.k_theta * e_theta + i_theta_ +
-                           0.5 * t * L.pitch.k_theta_i_per_s * e_theta +
-                           L.pitch.k_q_s * (q_ref - q_f);
+// Inner loop: rate command / attitude hold through the elevator.
+double FlightControlComputer::elevator_law(const Regimes& r, const PilotInput& pilot,
+                                           const Errors& e, const Filtered& f) {
+  const ControlLaws& L = *laws_;
+  const auto law = [&] {
+    const double u_pitch = L.pitch.k_theta * e.theta_rad + i_theta_ +
+                           0.5 * L.sample_period_s * L.pitch.k_theta_i_per_s * e.theta_rad +
+                           L.pitch.k_q_s * (e.q_ref_radps - f.pitch_rate_radps);
     return -u_pitch;  // positive elevator pitches nose down
   };
-  double elevator_law = pitch_regime == Regime::kHeld     ? trim_.elevator_rad
-                        : pitch_regime == Regime::kManual ? p.elevator_rad
-                                                          : pitch_law();
-  if (pitch_regime != pitch_regime_) {
-    // Bumpless transfer: the integrator takes up the difference to the last command, within its
-    // limit; what remains is faded out.
-    if (pitch_closed) {
+  double value = r.pitch == Regime::kHeld     ? trim_.elevator_rad
+                 : r.pitch == Regime::kManual ? pilot.elevator_rad
+                                              : law();
+  if (r.pitch != pitch_regime_) {
+    if (pitch_closed(r.pitch)) {
       const double lim = L.pitch.integrator_limit_rad;
-      i_theta_ = clamp(i_theta_ + elevator_law - last_.elevator_rad, -lim, lim);
-      elevator_law = pitch_law();
+      i_theta_ = clamp(i_theta_ + value - last_.elevator_rad, -lim, lim);
+      value = law();
     }
-    fade_.elevator_rad = pitch_regime == Regime::kHeld ? 0.0 : last_.elevator_rad - elevator_law;
+    fade_.elevator_rad = faded(r.pitch, last_.elevator_rad, value);
   }
+  return value;
+}
 
-  // ---- Thrust: manual, or the climb-rate loop.
-  auto climb_law = [&] {
-    return L.climb.k_hdot_per_mps * e_h + i_hdot_ + 0.5 * t * L.climb.k_hdot_i_per_m * e_h;
+// Thrust: manual, or the climb-rate loop.
+double FlightControlComputer::throttle_law(const Regimes& r, const PilotInput& pilot,
+                                           const Errors& e) {
+  const ControlLaws& L = *laws_;
+  const auto law = [&] {
+    return L.climb.k_hdot_per_mps * e.climb_rate_mps + i_hdot_ +
+           0.5 * L.sample_period_s * L.climb.k_hdot_i_per_m * e.climb_rate_mps;
   };
-  double throttle_law = throttle_regime == Regime::kHeld     ? trim_.throttle
-                        : throttle_regime == Regime::kManual ? p.throttle
-                                                             : climb_law();
-  if (throttle_regime != throttle_regime_) {
-    if (throttle_regime == Regime::kClimb) {
-      i_hdot_ = clamp(i_hdot_ + last_.throttle - throttle_law, L.throttle.min, L.throttle.max);
-      throttle_law = climb_law();
+  double value = r.throttle == Regime::kHeld     ? trim_.throttle
+                 : r.throttle == Regime::kManual ? pilot.throttle
+                                                 : law();
+  if (r.throttle != throttle_regime_) {
+    if (r.throttle == Regime::kClimb) {
+      // +I_hdot raises the throttle: the integrator takes up last - law.
+      i_hdot_ = clamp(i_hdot_ + last_.throttle - value, L.throttle.min, L.throttle.max);
+      value = law();
     }
-    fade_.throttle = throttle_regime == Regime::kHeld ? 0.0 : last_.throttle - throttle_law;
+    fade_.throttle = faded(r.throttle, last_.throttle, value);
   }
+  return value;
+}
 
-  // ---- Lateral: roll-attitude hold through the ailerons, yaw damper through the rudder.
-  double e_phi = 0.0;
-  if (lateral_regime == Regime::kActive) {
-    const CommandLimits& pc = L.roll.phi_cmd;
-    phi_cmd_ = rate_limit(clamp(p.roll_cmd_rad, pc.min, pc.max), phi_cmd_, pc.rate_max_per_s * t);
-    e_phi = phi_cmd_ - m.roll_rad;
-  }
-  auto roll_law = [&] {
-    const double u_roll =
-        L.roll.k_phi * e_phi + i_phi_ + 0.5 * t * L.roll.k_phi_i_per_s * e_phi - L.roll.k_p_s * p_f;
+// Lateral: roll-attitude hold through the ailerons, yaw damper through the rudder.
+void FlightControlComputer::lateral_laws(const Regimes& r, const PilotInput& pilot, const Errors& e,
+                                         const Filtered& f, Laws& laws) {
+  const ControlLaws& L = *laws_;
+  const auto roll_law = [&] {
+    const double u_roll = L.roll.k_phi * e.phi_rad + i_phi_ +
+                          0.5 * L.sample_period_s * L.roll.k_phi_i_per_s * e.phi_rad -
+                          L.roll.k_p_s * f.roll_rate_radps;
     return -u_roll;  // positive aileron rolls left wing down
   };
-  double aileron_law = lateral_regime == Regime::kHeld     ? trim_.aileron_rad
-                       : lateral_regime == Regime::kManual ? p.aileron_rad
-                                                           : roll_law();
+  laws.aileron_rad = r.lateral == Regime::kHeld     ? trim_.aileron_rad
+                     : r.lateral == Regime::kManual ? pilot.aileron_rad
+                                                    : roll_law();
   // Positive rudder yaws nose right, so the damper commands it against the (washed-out) yaw rate.
-  const double rudder_law = lateral_regime == Regime::kHeld ? trim_.rudder_rad
-                            : lateral_regime == Regime::kManual
-                                ? p.rudder_rad
-                                : rudder_trim_ - L.yaw_damper.k_r_s * r_w;
-  if (lateral_regime != lateral_regime_) {
-    if (lateral_regime == Regime::kActive) {
+  const double damper_rad = rudder_trim_ - L.yaw_damper.k_r_s * f.yaw_rate_washed_radps;
+  laws.rudder_rad = r.lateral == Regime::kHeld     ? trim_.rudder_rad
+                    : r.lateral == Regime::kManual ? pilot.rudder_rad
+                                                   : damper_rad;
+  if (r.lateral != lateral_regime_) {
+    if (r.lateral == Regime::kActive) {
       const double lim = L.roll.integrator_limit_rad;
-      i_phi_ = clamp(i_phi_ + aileron_law - last_.aileron_rad, -lim, lim);
-      aileron_law = roll_law();
+      i_phi_ = clamp(i_phi_ + laws.aileron_rad - last_.aileron_rad, -lim, lim);
+      laws.aileron_rad = roll_law();
     }
-    const bool held = lateral_regime == Regime::kHeld;
-    fade_.aileron_rad = held ? 0.0 : last_.aileron_rad - aileron_law;
-    fade_.rudder_rad = held ? 0.0 : last_.rudder_rad - rudder_law;
+    fade_.aileron_rad = faded(r.lateral, last_.aileron_rad, laws.aileron_rad);
+    fade_.rudder_rad = faded(r.lateral, last_.rudder_rad, laws.rudder_rad);
   }
+}
 
-  // ---- Output stage: the surface envelope (position, then rate) in every mode.
+// The surface envelope (position, then rate) in every mode, applied to law plus fade.
+SurfaceCommands FlightControlComputer::output_stage(const Laws& laws, Saturations& sat) const {
+  const ControlLaws& L = *laws_;
+  const double period_s = L.sample_period_s;
   SurfaceCommands out;
-  double sat_e = 0.0;
-  double sat_a = 0.0;
-  double sat_r = 0.0;
-  double sat_t = 0.0;
-  out.elevator_rad =
-      shape(elevator_law + fade_.elevator_rad, last_.elevator_rad, L.elevator, t, sat_e);
-  out.aileron_rad = shape(aileron_law + fade_.aileron_rad, last_.aileron_rad, L.aileron, t, sat_a);
-  out.rudder_rad = shape(rudder_law + fade_.rudder_rad, last_.rudder_rad, L.rudder, t, sat_r);
-  out.throttle = shape(throttle_law + fade_.throttle, last_.throttle, L.throttle, t, sat_t);
+  out.elevator_rad = shape(laws.elevator_rad + fade_.elevator_rad, last_.elevator_rad, L.elevator,
+                           period_s, sat.elevator);
+  out.aileron_rad = shape(laws.aileron_rad + fade_.aileron_rad, last_.aileron_rad, L.aileron,
+                          period_s, sat.aileron);
+  out.rudder_rad =
+      shape(laws.rudder_rad + fade_.rudder_rad, last_.rudder_rad, L.rudder, period_s, sat.rudder);
+  out.throttle =
+      shape(laws.throttle + fade_.throttle, last_.throttle, L.throttle, period_s, sat.throttle);
+  return out;
+}
 
-  // ---- Integrators (held outside their regimes), with anti-windup.
+// The integrators, each in its own regime only, with anti-windup (winds_up: the sign is that of
+// the increment's effect on the command it drives).
+void FlightControlComputer::integrate(const Regimes& r, const Errors& e, const Saturations& sat) {
+  const ControlLaws& L = *laws_;
+  const double period_s = L.sample_period_s;
   const bool aw = L.anti_windup;
-  if (pitch_closed) {
-    const double d = t * L.pitch.k_theta_i_per_s * e_theta;
-    if (!winds_up(aw, -d, sat_e))  // +I_theta lowers the elevator
-      i_theta_ = clamp(i_theta_ + d, -L.pitch.integrator_limit_rad, L.pitch.integrator_limit_rad);
+  if (pitch_closed(r.pitch)) {
+    const double d = period_s * L.pitch.k_theta_i_per_s * e.theta_rad;
+    const double lim = L.pitch.integrator_limit_rad;
+    accumulate(i_theta_, d, -lim, lim, winds_up(aw, -d, sat.elevator));  // +I_theta: elevator down
   }
-  if (pitch_regime == Regime::kPath) {
-    const double d = t * L.speed.k_v_i_rad_per_m * e_v;
+  if (r.pitch == Regime::kPath) {
+    const double d = period_s * L.speed.k_v_i_rad_per_m * e.veas_mps;
+    const double lim = L.speed.integrator_limit_rad;
     // +I_v raises theta_cmd and through the inner loop lowers the elevator.
-    if (!winds_up(aw, d, theta_saturation) && !winds_up(aw, -d, sat_e))
-      i_v_ = clamp(i_v_ + d, -L.speed.integrator_limit_rad, L.speed.integrator_limit_rad);
+    accumulate(i_v_, d, -lim, lim,
+               winds_up(aw, d, e.theta_cmd_saturation) || winds_up(aw, -d, sat.elevator));
   }
-  if (throttle_regime == Regime::kClimb) {
-    const double d = t * L.climb.k_hdot_i_per_m * e_h;
-    if (!winds_up(aw, d, sat_t)) i_hdot_ = clamp(i_hdot_ + d, L.throttle.min, L.throttle.max);
+  if (r.throttle == Regime::kClimb) {
+    const double d = period_s * L.climb.k_hdot_i_per_m * e.climb_rate_mps;
+    accumulate(i_hdot_, d, L.throttle.min, L.throttle.max, winds_up(aw, d, sat.throttle));
   }
-  if (lateral_regime == Regime::kActive) {
-    const double d = t * L.roll.k_phi_i_per_s * e_phi;
-    if (!winds_up(aw, -d, sat_a))
-      i_phi_ = clamp(i_phi_ + d, -L.roll.integrator_limit_rad, L.roll.integrator_limit_rad);
+  if (r.lateral == Regime::kActive) {
+    const double d = period_s * L.roll.k_phi_i_per_s * e.phi_rad;
+    const double lim = L.roll.integrator_limit_rad;
+    accumulate(i_phi_, d, -lim, lim, winds_up(aw, -d, sat.aileron));
   }
+}
 
+// Fades decay, the sample's outputs and regimes become the last ones, and the signals are
+// recorded.
+void FlightControlComputer::end_sample(const SurfaceCommands& out, const Regimes& r,
+                                       const PilotInput& pilot, const Errors& e,
+                                       const Saturations& sat) {
   fade_.elevator_rad *= fade_decay_;
   fade_.aileron_rad *= fade_decay_;
   fade_.rudder_rad *= fade_decay_;
   fade_.throttle *= fade_decay_;
   last_ = out;
-  pitch_regime_ = pitch_regime;
-  throttle_regime_ = throttle_regime;
-  lateral_regime_ = lateral_regime;
-  mode_ = p.mode;
-  held_ = p.held;
+  pitch_regime_ = r.pitch;
+  throttle_regime_ = r.throttle;
+  lateral_regime_ = r.lateral;
+  mode_ = pilot.mode;
+  held_ = pilot.held;
 
   auto set = [this](Signal s, double v) { signals_[static_cast<int>(s)] = v; };
   set(Signal::kThetaCmd, theta_cmd_);
@@ -313,13 +378,12 @@ SurfaceCommands FlightControlComputer::step(const Measurements& m, const PilotIn
   set(Signal::kRollIntegrator, i_phi_);
   set(Signal::kMode, static_cast<double>(static_cast<int>(mode_)));
   set(Signal::kHeld, held_ ? 1.0 : 0.0);
-  set(Signal::kElevatorSaturation, sat_e);
-  set(Signal::kAileronSaturation, sat_a);
-  set(Signal::kRudderSaturation, sat_r);
-  set(Signal::kThrottleSaturation, sat_t);
-  set(Signal::kThetaCmdSaturation, theta_saturation);
+  set(Signal::kElevatorSaturation, sat.elevator);
+  set(Signal::kAileronSaturation, sat.aileron);
+  set(Signal::kRudderSaturation, sat.rudder);
+  set(Signal::kThrottleSaturation, sat.throttle);
+  set(Signal::kThetaCmdSaturation, e.theta_cmd_saturation);
   set(Signal::kInputFault, 0.0);
-  return out;
 }
 
 }  // namespace hale::fcs

@@ -71,6 +71,45 @@ class FlightControlComputer {
   // Which law drives a channel; a change of regime is an engagement event (bumpless transfer).
   enum class Regime : std::int8_t { kNone, kHeld, kManual, kAugmented, kPath, kClimb, kActive };
 
+  // The working values of one sample, handed from one step of step() to the next.
+  struct Filtered {  // the sensor filters' outputs
+    double veas_mps, climb_rate_mps, pitch_rate_radps, roll_rate_radps, yaw_rate_washed_radps;
+  };
+  struct Regimes {  // what each channel does this sample
+    Regime pitch, throttle, lateral;
+  };
+  struct Errors {  // the loop errors and the attitude command's limiting
+    double climb_rate_mps = 0.0, veas_mps = 0.0, theta_rad = 0.0, phi_rad = 0.0;
+    double q_ref_radps = 0.0, theta_cmd_saturation = 0.0;
+  };
+  struct Laws {  // each channel's law before the output stage
+    double elevator_rad, aileron_rad, rudder_rad, throttle;
+  };
+  struct Saturations {  // -1 / 0 / +1 of the output stage, per channel
+    double elevator = 0.0, aileron = 0.0, rudder = 0.0, throttle = 0.0;
+  };
+
+  Filtered filter_sensors(const Measurements& meas);
+  static Regimes regimes_of(const PilotInput& pilot, const FlightPathCommand& path);
+  void track_unengaged_shapers(const Regimes& r, const Measurements& meas, const Filtered& f);
+  Errors autopilot(const Regimes& r, const PilotInput& pilot, const FlightPathCommand& path,
+                   const Measurements& meas, const Filtered& f);
+  double elevator_law(const Regimes& r, const PilotInput& pilot, const Errors& e,
+                      const Filtered& f);
+  double throttle_law(const Regimes& r, const PilotInput& pilot, const Errors& e);
+  void lateral_laws(const Regimes& r, const PilotInput& pilot, const Errors& e, const Filtered& f,
+                    Laws& laws);
+  static bool pitch_closed(Regime r) { return r == Regime::kAugmented || r == Regime::kPath; }
+  // Bumpless transfer: what remains of the step from the last command to the law is faded out,
+  // except into a held surface.
+  static double faded(Regime r, double last, double law) {
+    return r == Regime::kHeld ? 0.0 : last - law;
+  }
+  SurfaceCommands output_stage(const Laws& laws, Saturations& sat) const;
+  void integrate(const Regimes& r, const Errors& e, const Saturations& sat);
+  void end_sample(const SurfaceCommands& out, const Regimes& r, const PilotInput& pilot,
+                  const Errors& e, const Saturations& sat);
+
   const ControlLaws* laws_;
   // Filter states.
   Eigen::Vector2d x_veas_ = Eigen::Vector2d::Zero();

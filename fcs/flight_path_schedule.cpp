@@ -5,6 +5,7 @@
 
 #include "common/csv.hpp"
 #include "common/error.hpp"
+#include "common/interpolation.hpp"
 
 namespace hale::fcs {
 namespace {
@@ -50,20 +51,12 @@ FlightPathSchedule FlightPathSchedule::from_csv(const std::string& path) {
 FlightPathCommand FlightPathSchedule::at(double time_s) const {
   FlightPathCommand c;
   c.climb_rate_given = has_climb_rate();
-  auto value = [&](const std::vector<double>& v, std::size_t i, double w) {
-    return i + 1 < v.size() ? (1.0 - w) * v[i] + w * v[i + 1] : v[i];
+  // The end values before the first and after the last time (one row: constant).
+  auto value = [&](const std::vector<double>& v) {
+    return time_s_.size() < 2 ? v.front() : interpolate(v, locate_clamped(time_s_, time_s));
   };
-  std::size_t i = 0;
-  double w = 0.0;
-  if (time_s >= time_s_.back()) {
-    i = time_s_.size() - 1;
-  } else if (time_s > time_s_.front()) {
-    const auto it = std::upper_bound(time_s_.begin(), time_s_.end(), time_s);
-    i = static_cast<std::size_t>(it - time_s_.begin()) - 1;
-    w = (time_s - time_s_[i]) / (time_s_[i + 1] - time_s_[i]);
-  }
-  c.veas_mps = value(veas_mps_, i, w);
-  if (c.climb_rate_given) c.climb_rate_mps = value(climb_rate_mps_, i, w);
+  c.veas_mps = value(veas_mps_);
+  if (c.climb_rate_given) c.climb_rate_mps = value(climb_rate_mps_);
   return c;
 }
 

@@ -5,6 +5,3 @@ add_library(hale_iqc ${HALE_IQC_SOURCES})
 target_include_directories(hale_iqc PUBLIC ${HALE_SOURCE_DIR})
 target_link_libraries(hale_iqc PUBLIC hale_common Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
                       SUNDIALS::cvode_shared PRIVATE hale_options LAPACK::LAPACK yaml-cpp)
-# The matrices are small (n about 20) and the parallelism is over optimiser members: Eigen's own
-# OpenMP splitting of products only adds its thread-count queries to every product.
-target_compile_definitions(hale_iqc PRIVATE EIGEN_DONT_PARALLELIZE)

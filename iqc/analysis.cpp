@@ -11,7 +11,10 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "common/interpolation.hpp"
+#include "common/interrupt.hpp"
 #include "common/threads.hpp"
+#include "common/timing.hpp"
 #include "iqc/vector_ode.hpp"
 
 namespace hale::iqc {
@@ -100,6 +103,15 @@ AnalysisProblem nominal_part(const AnalysisProblem& p) {
                  k.D.bottomRightCorner(ch.output_count, ch.input_count)});
   AnalysisProblem q;
   q.plant = LtvSystem(p.plant.time_s(), s);
+  // The names of the channels kept (the last inputs and outputs), where the plant has them.
+  auto tail = [](const std::vector<std::string>& names, auto n) {
+    return names.size() >= static_cast<std::size_t>(n)
+               ? std::vector<std::string>(names.end() - n, names.end())
+               : std::vector<std::string>();
+  };
+  q.plant.input_names = tail(p.plant.input_names, ch.input_count);
+  q.plant.output_names = tail(p.plant.output_names, ch.output_count);
+  q.plant.state_names = p.plant.state_names;
   q.horizon = p.horizon;
   q.metric = p.metric;
   q.disturbance_norm = p.disturbance_norm;
@@ -131,7 +143,8 @@ AnalysisProblem without_blocks(const AnalysisProblem& p, const std::vector<std::
     s.push_back({k.A, k.B(Eigen::all, inputs), k.C(outputs, Eigen::all), k.D(outputs, inputs)});
   AnalysisProblem q = p;
   q.plant = LtvSystem(p.plant.time_s(), s);
-  const auto pick = [](const std::vector<std::string>& names, const std::vector<Eigen::Index>& index) {
+  const auto pick = [](const std::vector<std::string>& names,
+                       const std::vector<Eigen::Index>& index) {
     std::vector<std::string> out;
     if (names.empty()) return out;
     for (Eigen::Index i : index) out.push_back(names[static_cast<std::size_t>(i)]);
@@ -222,7 +235,8 @@ AnalysisResult analyse(const AnalysisProblem& p) {
   }
   AnalysisResult out = analyse_once(p);
   const AnalysisSettings& s = p.settings;
-  if (p.uncertainty.empty() || p.metric != Metric::kL2ToEuclidean || s.lower_bound_samples < 1)
+  if (p.uncertainty.empty() || p.metric != Metric::kL2ToEuclidean || s.lower_bound_samples < 1 ||
+      out.reason == "interrupted")
     return out;
   const auto start = std::chrono::steady_clock::now();
   const SampledLowerBound lower = sampled_lower_bound(p, s.lower_bound_samples);
@@ -252,8 +266,7 @@ AnalysisResult analyse(const AnalysisProblem& p) {
          "relaxation (or a dynamic member) lies this far above the static members";
     out.warning += (out.warning.empty() ? "" : "; ") + w.str();
   }
-  out.seconds =
-      seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.seconds = seconds + seconds_since(start);
   return out;
 }
 
@@ -288,9 +301,21 @@ BisectionResult gain_for_multiplier(const AnalysisProblem& p, const LtvSystem& H
 
 namespace {
 
+// A search stopped by Ctrl-C (common/interrupt.hpp) is no bound: infeasible, with the reason.
+AnalysisResult interrupted(AnalysisResult out, std::chrono::steady_clock::time_point start,
+                           long solves) {
+  out.feasible = false;
+  out.gamma = out.bound = 0.0;
+  out.reason = "interrupted";
+  out.riccati_solves = solves;
+  out.seconds = seconds_since(start);
+  return out;
+}
+
 AnalysisResult analyse_once(const AnalysisProblem& p) {
   const auto start = std::chrono::steady_clock::now();
   AnalysisResult out;
+  if (interrupt_requested()) return interrupted(std::move(out), start, 0);
   long solves = 0;
   std::string gramian_failure;
   out.nominal_gamma = nominal_lower_bound(p, solves, &gramian_failure);
@@ -455,6 +480,8 @@ AnalysisResult analyse_once(const AnalysisProblem& p) {
     best_theta = opt.best_x;
     out.optimizer_generations = opt.generations;
     out.optimizer_evaluations = opt.evaluations;
+    if (interrupt_requested())
+      return interrupted(std::move(out), start, solves + member_solves.load());
     if (std::isfinite(opt.best_value)) {
       // Start at the member's value (verified at the looser tolerance), stepping up by 1 % if the
       // tighter tolerance moves gamma* above it, with the member's margin slope as the model.
@@ -503,7 +530,7 @@ AnalysisResult analyse_once(const AnalysisProblem& p) {
       out.reason += s.str();
     }
   }
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.seconds = seconds_since(start);
   return out;
 }
 
@@ -570,7 +597,7 @@ std::vector<AnalysisResult> sweep_bound(const AnalysisProblem& base,
     const BisectionResult r = verify_multiplier(problems[k], out[hi].theta, out[hi].gamma);
     AnalysisResult& a = out[k];
     a.riccati_solves += r.solves;
-    a.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    a.seconds += seconds_since(start);
     if (!r.feasible || (a.feasible && r.gamma >= a.gamma)) continue;
     a.feasible = true;
     a.reason.clear();
@@ -624,12 +651,10 @@ Signal worst_case_disturbance(const AnalysisProblem& p, const AnalysisResult& re
     std::vector<Eigen::MatrixXd> Ps(tr.P.rbegin(), tr.P.rend());
     const double t_e = ts.front();
     auto P_at = [&](double t) {
-      const auto it = std::upper_bound(ts.begin(), ts.end(), t);
-      if (it == ts.begin()) return Ps.front();
-      if (it == ts.end()) return Ps.back();
-      const auto k = static_cast<std::size_t>(it - ts.begin()) - 1;
-      const double w = (t - ts[k]) / (ts[k + 1] - ts[k]);
-      return Eigen::MatrixXd((1.0 - w) * Ps[k] + w * Ps[k + 1]);
+      const Segment s = locate_clamped(ts, t);  // the end values outside
+      Eigen::MatrixXd out;
+      lerp_into(Ps[s.index], Ps[s.index + 1], s.weight, out);
+      return out;
     };
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (Ps.front() + Ps.front().transpose()));
     const Eigen::Index top = Ps.front().rows() - 1;
@@ -717,14 +742,16 @@ std::vector<double> parse_range(const std::string& text, const std::string& what
       throw InputError(what, "", text, "START:STEP:STOP with numbers");
     }
   }
-  if (parts.size() != 3 || !std::all_of(parts.begin(), parts.end(), [](double v) { return std::isfinite(v); }))
+  if (parts.size() != 3 ||
+      !std::all_of(parts.begin(), parts.end(), [](double v) { return std::isfinite(v); }))
     throw InputError(what, "", text, "START:STEP:STOP with three finite numbers");
   if (!(parts[1] > 0.0) || parts[2] < parts[0])
     throw InputError(what, "", text, "START:STEP:STOP with STEP > 0 and STOP >= START");
   const double count = std::floor((parts[2] - parts[0]) / parts[1] + 1e-9) + 1.0;
   if (count > static_cast<double>(kMaxSweepPoints))
-    throw InputError(what, "", text,
-                     "at most " + std::to_string(kMaxSweepPoints) + " points (STOP - START) / STEP + 1");
+    throw InputError(
+        what, "", text,
+        "at most " + std::to_string(kMaxSweepPoints) + " points (STOP - START) / STEP + 1");
   std::vector<double> out;
   const auto n = static_cast<long>(count) - 1;
   for (long i = 0; i <= n; ++i) out.push_back(parts[0] + static_cast<double>(i) * parts[1]);

@@ -62,7 +62,7 @@ struct AnalysisResult {
   double gamma = 0.0;        // guaranteed gain (|e(T)| <= gamma ||d||, or ||e|| <= gamma ||d||)
   double gamma_lower = 0.0;  // largest gamma found infeasible for the final multiplier
   double bound = 0.0;        // gamma * disturbance_norm
-  std::string reason;        // why infeasible (R, finite escape at t, ...)
+  std::string reason;        // why infeasible (R, finite escape at t, ..., "interrupted": Ctrl-C)
   double nominal_gamma = 0.0;
   std::vector<double> theta;
   nlohmann::json multiplier;
@@ -102,7 +102,8 @@ AnalysisProblem nominal_part(const AnalysisProblem& problem);
 // The problem with the blocks at `blocks` (indices into problem.uncertainty.blocks()) taken out,
 // their Delta = 0: the w inputs and v outputs they act on are dropped from the plant, the other
 // blocks, channels and names stay (the nominal gain d -> e is the same).
-AnalysisProblem without_blocks(const AnalysisProblem& problem, const std::vector<std::size_t>& blocks);
+AnalysisProblem without_blocks(const AnalysisProblem& problem,
+                               const std::vector<std::size_t>& blocks);
 
 // The indices of the blocks whose bound is fixed (IqcBlock::bound_is_fixed), e.g. the parameter
 // channels `hale linearize` writes beside the disk.

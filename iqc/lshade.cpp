@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "common/interrupt.hpp"
 #include "common/random.hpp"
 #include "common/threads.hpp"
 
@@ -90,7 +91,7 @@ LshadeResult lshade_minimize(const LazyObjective& objective, const std::vector<P
     pop[0].aux = first[0].aux;
     std::size_t best = 0;
     const auto batch = static_cast<std::size_t>(std::max(opt.init_batch, 1));
-    for (std::size_t b = 1; b < pop.size(); b += batch) {
+    for (std::size_t b = 1; b < pop.size() && !interrupt_requested(); b += batch) {
       const std::size_t e = std::min(pop.size(), b + batch);
       std::vector<std::vector<double>> xs;
       for (std::size_t i = b; i < e; ++i) xs.push_back(pop[i].x);
@@ -127,6 +128,7 @@ LshadeResult lshade_minimize(const LazyObjective& objective, const std::vector<P
   // exists and its draw would never end. The problem file keeps np_min >= 4.
   while (D > 0 && result.evaluations < max_nfe && pop.size() >= 3) {
     if (opt.stall_generations > 0 && stalled >= opt.stall_generations) break;
+    if (interrupt_requested()) break;
     const double best_before = pop[best_index()].f;
     const std::size_t np = pop.size();
     std::vector<std::size_t> order(np);
@@ -230,7 +232,8 @@ LshadeResult lshade_minimize(const LazyObjective& objective, const std::vector<P
     // would lie above b and count every generation as an improvement).
     const double threshold = best_before >= 0.0 ? best_before * (1.0 - opt.stop_relative_spread)
                                                 : best_before * (1.0 + opt.stop_relative_spread);
-    const bool improved = std::isfinite(best_after) && (!std::isfinite(best_before) || best_after < threshold);
+    const bool improved =
+        std::isfinite(best_after) && (!std::isfinite(best_before) || best_after < threshold);
     stalled = improved ? 0 : stalled + 1;
   }
 
@@ -268,7 +271,7 @@ LshadeResult compass_polish(const PolishObjective& objective, const std::vector<
   double h = opt.initial_step;
   int failures = 0;          // consecutive iterations without a better neighbour
   std::vector<double> move;  // last successful step (search coordinates)
-  for (int it = 0; it < opt.max_iterations; ++it) {
+  for (int it = 0; it < opt.max_iterations && !interrupt_requested(); ++it) {
     // Neighbours along the coordinates of every system and, after a successful step, the point
     // one more such step ahead (Hooke-Jeeves pattern move), clamped into the box.
     std::vector<std::vector<double>> xs;

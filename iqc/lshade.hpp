@@ -65,6 +65,9 @@ LshadeResult lshade_minimize(const LazyObjective& objective, const std::vector<P
                              const LshadeOptions& options,
                              const std::vector<std::vector<double>>& initial_guesses = {});
 
+// Both searches stop early, with the best point found so far, once interrupt_requested()
+// (common/interrupt.hpp): the caller decides what an interrupted search is worth.
+
 // Local refinement after the global search: compass (coordinate pattern) search from the best
 // point. The neighbours are y +- h scale_k e_k in one of the given coordinate systems y(theta)
 // (default: the search coordinates, scale = box width), the systems taking turns by iteration,

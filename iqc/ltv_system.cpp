@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "common/error.hpp"
+#include "common/interpolation.hpp"
 
 namespace hale::iqc {
 
@@ -26,19 +27,15 @@ LtvSystem::LtvSystem(std::vector<double> time_s, std::vector<StateSpaceSample> s
 LtvSystem LtvSystem::lti(const StateSpaceSample& sample) { return LtvSystem({0.0}, {sample}); }
 
 void LtvSystem::locate(double t, std::size_t& k, double& w) const {
-  if (samples_.size() == 1 || t <= time_s_.front()) {
+  if (samples_.size() == 1) {
     k = 0;
     w = 0.0;
     return;
   }
-  if (t >= time_s_.back()) {
-    k = samples_.size() - 2;
-    w = 1.0;
-    return;
-  }
-  const auto it = std::upper_bound(time_s_.begin(), time_s_.end(), t);
-  k = static_cast<std::size_t>(it - time_s_.begin()) - 1;
-  w = (t - time_s_[k]) / (time_s_[k + 1] - time_s_[k]);
+  // Outside the grid the end samples hold.
+  const Segment s = hale::locate_clamped(time_s_, t);
+  k = s.index;
+  w = s.weight;
 }
 
 namespace {
@@ -48,7 +45,7 @@ void blend(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double w, Eigen::
   } else if (w == 1.0) {
     out = b;
   } else {
-    out = (1.0 - w) * a + w * b;
+    lerp_into(a, b, w, out);
   }
 }
 }  // namespace

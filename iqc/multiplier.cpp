@@ -24,22 +24,17 @@ StateSpaceSample kron_identity(const StateSpaceSample& s, int n) {
           kron_identity(s.D, n)};
 }
 
-// Block-diagonal combination of two filters with inputs and outputs stacked.
-StateSpaceSample block_diagonal(const StateSpaceSample& a, const StateSpaceSample& b) {
-  auto diag = [](const Eigen::MatrixXd& x, const Eigen::MatrixXd& y) {
-    Eigen::MatrixXd out = Eigen::MatrixXd::Zero(x.rows() + y.rows(), x.cols() + y.cols());
-    out.topLeftCorner(x.rows(), x.cols()) = x;
-    out.bottomRightCorner(y.rows(), y.cols()) = y;
-    return out;
-  };
-  return {diag(a.A, b.A), diag(a.B, b.B), diag(a.C, b.C), diag(a.D, b.D)};
-}
-
 Eigen::MatrixXd block_diagonal(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y) {
   Eigen::MatrixXd out = Eigen::MatrixXd::Zero(x.rows() + y.rows(), x.cols() + y.cols());
   out.topLeftCorner(x.rows(), x.cols()) = x;
   out.bottomRightCorner(y.rows(), y.cols()) = y;
   return out;
+}
+
+// Block-diagonal combination of two filters with inputs and outputs stacked.
+StateSpaceSample block_diagonal(const StateSpaceSample& a, const StateSpaceSample& b) {
+  return {block_diagonal(a.A, b.A), block_diagonal(a.B, b.B), block_diagonal(a.C, b.C),
+          block_diagonal(a.D, b.D)};
 }
 
 nlohmann::json to_json(const Eigen::MatrixXd& m) {

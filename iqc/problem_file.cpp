@@ -37,20 +37,24 @@ LtvSystem read_system_file(const std::string& path) {
   const MatArray& C = mat.array("C", path);
   const MatArray& D = mat.array("D", path);
   const std::size_t nt = t.values.size();
-  if (nt == 0) throw InputError(path, "t", "empty", "at least one time point");
-  if (t.rows() != 1 && t.cols() != 1) throw InputError(path, "t", dims_text(t), "a vector");
+  if (nt == 0) throw InputError::in_variable(path, "t", "empty", "at least one time point");
+  if (t.rows() != 1 && t.cols() != 1)
+    throw InputError::in_variable(path, "t", dims_text(t), "a vector");
   const std::size_t nx = A.rows(), nu = B.cols(), ny = C.rows();
   if (nx == 0 || nx > static_cast<std::size_t>(kMaxStates))
-    throw InputError(path, "A", dims_text(A),
-                     "a square matrix with 1 to " + std::to_string(kMaxStates) + " states");
+    throw InputError::in_variable(
+        path, "A", dims_text(A),
+        "a square matrix with 1 to " + std::to_string(kMaxStates) + " states");
   // The Riccati equation factors an (nw + nd)-square matrix at every step.
   const auto max_channels = static_cast<std::size_t>(kMaxChannels);
   if (nu > max_channels)
-    throw InputError(path, "B", dims_text(B),
-                     "at most " + std::to_string(kMaxChannels) + " inputs [w; d] (columns)");
+    throw InputError::in_variable(
+        path, "B", dims_text(B),
+        "at most " + std::to_string(kMaxChannels) + " inputs [w; d] (columns)");
   if (ny > max_channels)
-    throw InputError(path, "C", dims_text(C),
-                     "at most " + std::to_string(kMaxChannels) + " outputs [v; e] (rows)");
+    throw InputError::in_variable(
+        path, "C", dims_text(C),
+        "at most " + std::to_string(kMaxChannels) + " outputs [v; e] (rows)");
   // The entry of a series at a flat index as MATLAB names it, A(i,j,k) (1-based).
   auto where = [](const MatArray& a, const char* name, std::size_t i) {
     const std::size_t r = a.rows(), c = a.cols();
@@ -61,7 +65,7 @@ LtvSystem read_system_file(const std::string& path) {
   auto check = [&](const MatArray& a, const char* name, std::size_t r, std::size_t c) {
     const bool pages_ok = a.pages() == nt || a.pages() == 1;
     if (a.rows() != r || a.cols() != c || !pages_ok)
-      throw InputError(
+      throw InputError::in_variable(
           path, name, dims_text(a),
           std::to_string(r) + "x" + std::to_string(c) + " (x " + std::to_string(nt) + " or 2-D)");
     // Finite is not enough: entries near the largest double overflow the products of the
@@ -69,8 +73,9 @@ LtvSystem read_system_file(const std::string& path) {
     // needs more than kMaxSystemEntry.
     for (std::size_t i = 0; i < a.values.size(); ++i)
       if (!(std::abs(a.values[i]) <= kMaxSystemEntry))
-        throw InputError(path, where(a, name, i), num(a.values[i]),
-                         "a finite number of magnitude at most " + num(kMaxSystemEntry));
+        throw InputError::in_variable(
+            path, where(a, name, i), num(a.values[i]),
+            "a finite number of magnitude at most " + num(kMaxSystemEntry));
   };
   check(A, "A", nx, nx);
   check(B, "B", nx, nu);
@@ -78,22 +83,23 @@ LtvSystem read_system_file(const std::string& path) {
   check(D, "D", ny, nu);
   for (std::size_t k = 0; k < nt; ++k)
     if (!(std::abs(t.values[k]) <= kMaxTimeS))
-      throw InputError(path, "t(" + std::to_string(k + 1) + ")", num(t.values[k]),
-                       "a finite time of magnitude at most " + num(kMaxTimeS) + " s");
+      throw InputError::in_variable(path, "t(" + std::to_string(k + 1) + ")", num(t.values[k]),
+                                    "a finite time of magnitude at most " + num(kMaxTimeS) + " s");
   for (std::size_t k = 1; k < nt; ++k)
     if (!(t.values[k] > t.values[k - 1]))
-      throw InputError(path, "t(" + std::to_string(k + 1) + ")", num(t.values[k]),
-                       "strictly increasing times");
+      throw InputError::in_variable(path, "t(" + std::to_string(k + 1) + ")", num(t.values[k]),
+                                    "strictly increasing times");
   const bool lti = A.pages() == 1 && B.pages() == 1 && C.pages() == 1 && D.pages() == 1;
   const std::size_t n_samples = lti ? 1 : nt;
   // Every sample holds all four matrices: 2-D ones are repeated at each grid time, so a long grid
   // with one 3-D matrix could ask for far more memory than the file holds.
   const std::size_t per_sample = nx * nx + nx * nu + ny * nx + ny * nu;
   if (per_sample > kMaxMatEntries / n_samples)
-    throw InputError(path, "t",
-                     std::to_string(n_samples) + " grid times x " + std::to_string(per_sample) +
-                         " entries of A, B, C, D",
-                     "at most " + std::to_string(kMaxMatEntries) + " entries in all samples");
+    throw InputError::in_variable(
+        path, "t",
+        std::to_string(n_samples) + " grid times x " + std::to_string(per_sample) +
+            " entries of A, B, C, D",
+        "at most " + std::to_string(kMaxMatEntries) + " entries in all samples");
   std::vector<double> times;
   std::vector<StateSpaceSample> samples;
   times.reserve(n_samples);
@@ -105,11 +111,14 @@ LtvSystem read_system_file(const std::string& path) {
   }
   LtvSystem sys(times, samples);
   auto names = [&](const char* key, std::size_t count, std::vector<std::string>& out) {
+    if (mat.has_array(key) || mat.skipped.count(key) > 0)
+      throw InputError::in_variable(path, key, mat.has_array(key) ? "numbers" : mat.skipped.at(key),
+                                    "a list of names (a cell array of strings or a char matrix)");
     if (!mat.has_strings(key)) return;
     const auto& v = mat.strings.at(key);
     if (v.size() != count)
-      throw InputError(path, key, std::to_string(v.size()) + " names",
-                       std::to_string(count) + " names");
+      throw InputError::in_variable(path, key, std::to_string(v.size()) + " names",
+                                    std::to_string(count) + " names");
     out = v;
   };
   names("input_names", nu, sys.input_names);
@@ -270,18 +279,11 @@ void read_optimizer(const YamlMap& o, AnalysisSettings& s, PdParameterisation& p
 
 }  // namespace
 
-LoadedProblem load_problem(const std::string& path, const Overrides& overrides) {
-  YAML::Node root = load_yaml_file(path);
-  apply_overrides(root, overrides, path);
-  const YamlMap top(root, path);
-  top.allow_only({"system", "channels", "horizon_s", "metric", "disturbance_norm", "uncertainty",
-                  "riccati", "bisection", "optimizer", "worst_case"});
-  LoadedProblem out;
-  out.problem_file = path;
-  out.system_file = top.file_path("system");
-  AnalysisProblem& p = out.problem;
-  p.plant = read_system_file(out.system_file);
+namespace {
 
+using BlockMaker = std::function<std::unique_ptr<IqcBlock>(const PdParameterisation&)>;
+
+void read_channels(const YamlMap& top, AnalysisProblem& p) {
   const YamlMap ch = top.map("channels");
   ch.allow_only({"nw", "nv"});
   p.nw = ch.integer("nw", 0);
@@ -292,7 +294,9 @@ LoadedProblem load_problem(const std::string& path, const Overrides& overrides) 
   if (p.nv < 0 || p.nv >= p.plant.ny())
     ch.fail("nv", std::to_string(p.nv),
             "0 <= nv < outputs of the system (" + std::to_string(p.plant.ny()) + ")");
+}
 
+void read_horizon_and_metric(const YamlMap& top, AnalysisProblem& p) {
   const auto h = top.numbers("horizon_s");
   if (h.size() != 2) top.fail("horizon_s", std::to_string(h.size()) + " numbers", "[t0, T]");
   p.horizon = {h[0], h[1]};
@@ -300,7 +304,11 @@ LoadedProblem load_problem(const std::string& path, const Overrides& overrides) 
                  ? Metric::kL2ToL2
                  : Metric::kL2ToEuclidean;
   p.disturbance_norm = top.positive_at_most("disturbance_norm", kMaxDisturbanceNorm, 1.0);
+}
 
+// The settings sections (riccati, bisection, optimizer, worst_case); their keys' defaults are
+// the settings' own.
+void read_settings(const YamlMap& top, AnalysisProblem& p, PdParameterisation& pd) {
   AnalysisSettings& s = p.settings;
   // The members' bisection tolerance is 1e-3 whether or not the file has a `bisection` map
   // (BisectionOptions' own default, 1e-4, is the engine's, not the problem file's).
@@ -309,7 +317,6 @@ LoadedProblem load_problem(const std::string& path, const Overrides& overrides) 
   s.gramian.rel_tol = s.rde.ode.rel_tol;
   s.gramian.max_steps = s.rde.ode.max_steps;
   if (top.has("bisection")) read_bisection(top.map("bisection"), s);
-  PdParameterisation pd;
   if (top.has("optimizer")) read_optimizer(top.map("optimizer"), s, pd);
   if (top.has("worst_case")) {
     const YamlMap w = top.map("worst_case");
@@ -322,109 +329,118 @@ LoadedProblem load_problem(const std::string& path, const Overrides& overrides) 
              "at most " + std::to_string(kMaxMatEntries / static_cast<std::size_t>(p.nd())) +
                  " samples of the " + std::to_string(p.nd()) + " disturbance channels");
   }
+}
 
-  validate_horizon(p, path);
-
-  // The blocks are read and checked first, and made once the reference of their scales is known
-  // (below): a bad block is reported before the nominal Gramian is integrated.
-  using BlockMaker = std::function<std::unique_ptr<IqcBlock>(const PdParameterisation&)>;
-  std::vector<BlockMaker> makers;
-  if (top.has("uncertainty")) {
-    const YamlList list = top.list("uncertainty");
-    int used_v = 0, used_w = 0;
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      const YamlMap u = list.map(i);
-      const std::string key = list.path() + "." + std::to_string(i);
-      const std::string cls = u.choice("class", {"dynamic_lti", "static_real", "sector"});
-      const int left_v = p.nv - used_v, left_w = p.nw - used_w;
-      int nv_k = left_v, nw_k = left_w;
-      if (u.has("size")) {
-        const auto sz = u.numbers("size");
-        auto channels = [](double n, int left) {
-          return n >= 1 && n <= left && n == std::floor(n);
-        };
-        if (sz.size() != 2 || !channels(sz[0], left_v) || !channels(sz[1], left_w))
-          u.fail("size",
-                 sz.size() == 2 ? num(sz[0]) + ", " + num(sz[1])
-                                : std::to_string(sz.size()) + " numbers",
-                 "[nv, nw] of this block: integers from 1 to the channels left (" +
-                     std::to_string(left_v) + ", " + std::to_string(left_w) + ")");
-        nv_k = static_cast<int>(sz[0]);
-        nw_k = static_cast<int>(sz[1]);
-      }
-      // A block without an input or an output of Delta covers nothing: with channels.nv or
-      // channels.nw 0 (or used up by the blocks before) it would pass as an empty set.
-      if (nv_k < 1 || nw_k < 1)
-        throw InputError(path, key,
-                         "a block on nv = " + std::to_string(nv_k) +
-                             ", nw = " + std::to_string(nw_k) +
-                             " channels (left by channels.nv = " + std::to_string(p.nv) +
-                             ", channels.nw = " + std::to_string(p.nw) + ")",
-                         "at least one v and one w channel for every block", u.line());
-      if (cls == "dynamic_lti" || cls == "static_real") {
-        if (cls == "dynamic_lti") {
-          u.allow_only({"class", "size", "bound", "basis", "nu", "rho", "fixed_bound"});
-        } else {
-          u.allow_only({"class", "size", "bound", "basis", "nu", "rho", "g_max", "fixed_bound"});
-        }
-        const double b = u.number_in("bound", 0.0, kMaxUncertaintyBound);
-        const bool fixed = u.flag("fixed_bound", false);
-        const BasisKind basis =
-            u.choice("basis", {"all_pass", "low_pass"}, "all_pass") == "low_pass"
-                ? BasisKind::kLowPass
-                : BasisKind::kAllPass;
-        const int nu = u.integer_in("nu", 0, 6, 1);
-        // The pole of the basis, rad/s: stable, and within the time scales a multiplier can
-        // resolve on a horizon (faster poles only add stiff filter states, slower ones make the
-        // basis functions indistinguishable from constants).
-        const double rho = u.number_in("rho", kMinBasisPole, kMaxBasisPole, -1.0);
-        if (cls == "dynamic_lti") {
-          makers.push_back([=](const PdParameterisation& q) {
-            auto block = make_dynamic_lti_block(nv_k, nw_k, b, basis, nu, rho, q);
-            if (fixed) block->fix_bound();
-            return block;
-          });
-        } else {
-          if (nv_k != nw_k) u.fail("size", "", "nv = nw for a static real parameter");
-          const double g_max = u.positive_at_most("g_max", kMaxGMax, 2.0);
-          makers.push_back([=](const PdParameterisation& q) {
-            auto block = make_static_real_block(nv_k, b, basis, nu, rho, q, g_max);
-            if (fixed) block->fix_bound();
-            return block;
-          });
-        }
-      } else {
-        u.allow_only({"class", "size", "sector"});
-        const auto sec = u.numbers("sector");
-        if (sec.size() != 2 || !(sec[1] > sec[0]) || std::abs(sec[0]) > kMaxSectorSlope ||
-            std::abs(sec[1]) > kMaxSectorSlope)
-          u.fail("sector",
-                 sec.size() == 2 ? num(sec[0]) + ", " + num(sec[1])
-                                 : std::to_string(sec.size()) + " numbers",
-                 "[alpha, beta] with beta > alpha, both in [-" + num(kMaxSectorSlope) + ", " +
-                     num(kMaxSectorSlope) + "]");
-        if (nv_k != nw_k) u.fail("size", "", "nv = nw for a sector block");
-        const double alpha = sec[0], beta = sec[1];
-        makers.push_back(
-            [=](const PdParameterisation& q) { return make_sector_block(nv_k, alpha, beta, q); });
-      }
-      used_v += nv_k;
-      used_w += nw_k;
-    }
-    if (used_v != p.nv || used_w != p.nw)
-      throw InputError(
-          path, "uncertainty",
-          "blocks use nv = " + std::to_string(used_v) + ", nw = " + std::to_string(used_w),
-          "blocks covering channels.nv = " + std::to_string(p.nv) +
-              " and channels.nw = " + std::to_string(p.nw));
-  } else if (p.nv != 0 || p.nw != 0) {
-    top.fail("uncertainty", "<missing>", "an uncertainty list for nw, nv > 0");
+// The channels [nv, nw] of block `u` among those left by the blocks before it.
+std::pair<int, int> block_channels(const YamlMap& u, const std::string& path,
+                                   const std::string& key, const AnalysisProblem& p, int left_v,
+                                   int left_w) {
+  int nv_k = left_v, nw_k = left_w;
+  if (u.has("size")) {
+    const auto sz = u.numbers("size");
+    auto channels = [](double n, int left) { return n >= 1 && n <= left && n == std::floor(n); };
+    if (sz.size() != 2 || !channels(sz[0], left_v) || !channels(sz[1], left_w))
+      u.fail(
+          "size",
+          sz.size() == 2 ? num(sz[0]) + ", " + num(sz[1]) : std::to_string(sz.size()) + " numbers",
+          "[nv, nw] of this block: integers from 1 to the channels left (" +
+              std::to_string(left_v) + ", " + std::to_string(left_w) + ")");
+    nv_k = static_cast<int>(sz[0]);
+    nw_k = static_cast<int>(sz[1]);
   }
+  // A block without an input or an output of Delta covers nothing: with channels.nv or
+  // channels.nw 0 (or used up by the blocks before) it would pass as an empty set.
+  if (nv_k < 1 || nw_k < 1)
+    throw InputError(path, key,
+                     "a block on nv = " + std::to_string(nv_k) + ", nw = " + std::to_string(nw_k) +
+                         " channels (left by channels.nv = " + std::to_string(p.nv) +
+                         ", channels.nw = " + std::to_string(p.nw) + ")",
+                     "at least one v and one w channel for every block", u.line());
+  return {nv_k, nw_k};
+}
 
-  // What the blocks make of the problem: the states of the Riccati equation (its cost is cubic in
-  // them, the dense solver's memory quartic) and the optimiser's population. Neither depends on
-  // the reference of the scales.
-  for (const BlockMaker& make : makers) p.uncertainty.add(make(pd));
+// One block of the uncertainty list, read and checked, as a maker that builds it once the
+// reference of the multiplier scales is known.
+BlockMaker read_block(const YamlMap& u, int nv_k, int nw_k) {
+  const std::string cls = u.choice("class", {"dynamic_lti", "static_real", "sector"});
+  if (cls == "sector") {
+    u.allow_only({"class", "size", "sector"});
+    const auto sec = u.numbers("sector");
+    if (sec.size() != 2 || !(sec[1] > sec[0]) || std::abs(sec[0]) > kMaxSectorSlope ||
+        std::abs(sec[1]) > kMaxSectorSlope)
+      u.fail("sector",
+             sec.size() == 2 ? num(sec[0]) + ", " + num(sec[1])
+                             : std::to_string(sec.size()) + " numbers",
+             "[alpha, beta] with beta > alpha, both in [-" + num(kMaxSectorSlope) + ", " +
+                 num(kMaxSectorSlope) + "]");
+    if (nv_k != nw_k) u.fail("size", "", "nv = nw for a sector block");
+    const double alpha = sec[0], beta = sec[1];
+    return [=](const PdParameterisation& q) { return make_sector_block(nv_k, alpha, beta, q); };
+  }
+  if (cls == "dynamic_lti") {
+    u.allow_only({"class", "size", "bound", "basis", "nu", "rho", "fixed_bound"});
+  } else {
+    u.allow_only({"class", "size", "bound", "basis", "nu", "rho", "g_max", "fixed_bound"});
+  }
+  const double b = u.number_in("bound", 0.0, kMaxUncertaintyBound);
+  const bool fixed = u.flag("fixed_bound", false);
+  const BasisKind basis = u.choice("basis", {"all_pass", "low_pass"}, "all_pass") == "low_pass"
+                              ? BasisKind::kLowPass
+                              : BasisKind::kAllPass;
+  const int nu = u.integer_in("nu", 0, 6, 1);
+  // The pole of the basis, rad/s: stable, and within the time scales a multiplier can resolve on
+  // a horizon (faster poles only add stiff filter states, slower ones make the basis functions
+  // indistinguishable from constants).
+  const double rho = u.number_in("rho", kMinBasisPole, kMaxBasisPole, -1.0);
+  if (cls == "dynamic_lti") {
+    return [=](const PdParameterisation& q) {
+      auto block = make_dynamic_lti_block(nv_k, nw_k, b, basis, nu, rho, q);
+      if (fixed) block->fix_bound();
+      return block;
+    };
+  }
+  if (nv_k != nw_k) u.fail("size", "", "nv = nw for a static real parameter");
+  const double g_max = u.positive_at_most("g_max", kMaxGMax, 2.0);
+  return [=](const PdParameterisation& q) {
+    auto block = make_static_real_block(nv_k, b, basis, nu, rho, q, g_max);
+    if (fixed) block->fix_bound();
+    return block;
+  };
+}
+
+// The uncertainty list: every block read and checked, and together covering the channels.
+std::vector<BlockMaker> read_blocks(const YamlMap& top, const std::string& path,
+                                    const AnalysisProblem& p) {
+  std::vector<BlockMaker> makers;
+  if (!top.has("uncertainty")) {
+    if (p.nv != 0 || p.nw != 0)
+      top.fail("uncertainty", "<missing>", "an uncertainty list for nw, nv > 0");
+    return makers;
+  }
+  const YamlList list = top.list("uncertainty");
+  int used_v = 0, used_w = 0;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const YamlMap u = list.map(i);
+    const std::string key = list.path() + "." + std::to_string(i);
+    (void)u.choice("class", {"dynamic_lti", "static_real", "sector"});  // before its channels
+    const auto [nv_k, nw_k] = block_channels(u, path, key, p, p.nv - used_v, p.nw - used_w);
+    makers.push_back(read_block(u, nv_k, nw_k));
+    used_v += nv_k;
+    used_w += nw_k;
+  }
+  if (used_v != p.nv || used_w != p.nw)
+    throw InputError(
+        path, "uncertainty",
+        "blocks use nv = " + std::to_string(used_v) + ", nw = " + std::to_string(used_w),
+        "blocks covering channels.nv = " + std::to_string(p.nv) +
+            " and channels.nw = " + std::to_string(p.nw));
+  return makers;
+}
+
+// What the blocks make of the problem: the states of the Riccati equation (its cost is cubic in
+// them, the dense solver's memory quartic) and the optimiser's population, within their limits.
+void check_problem_size(const AnalysisProblem& p, const std::string& path) {
+  const AnalysisSettings& s = p.settings;
   int n_ext = p.plant.nx();
   for (const auto& b : p.uncertainty.blocks()) n_ext += static_cast<int>(b->filter().A.rows());
   if (n_ext > kMaxStates)
@@ -448,14 +464,45 @@ LoadedProblem load_problem(const std::string& path, const Overrides& overrides) 
                      std::to_string(s.optimizer.np_init_per_dim) + " x " + std::to_string(n_vars) +
                          " variables = " + std::to_string(np_init),
                      "a population NP_init of at most " + std::to_string(kMaxPopulation));
+}
 
-  // The reference of the multiplier scales: the nominal gain (computed once here), so the log
-  // search box is centred where the multiplier balances the disturbance supply gamma |d|^2. A
-  // Gramian that cannot be integrated leaves no reference: 1, and the analysis reports why.
+// The reference of the multiplier scales: the nominal gain, so that the log search box is
+// centred where the multiplier balances the disturbance supply gamma |d|^2. It needs the plant's
+// Gramian, integrated here once (a block's scales are fixed when it is made). A Gramian that
+// cannot be integrated leaves no reference: 1, and the analysis reports why.
+double multiplier_scale_reference(const AnalysisProblem& p) {
   const NominalGain nominal =
-      nominal_gain_euclidean(p.plant, {p.nw, p.nd(), p.nv, p.ne()}, p.horizon, s.gramian);
-  pd.reference =
-      nominal.gramian.ok && std::isfinite(nominal.gamma) ? std::max(nominal.gamma, 1e-12) : 1.0;
+      nominal_gain_euclidean(p.plant, {p.nw, p.nd(), p.nv, p.ne()}, p.horizon, p.settings.gramian);
+  return nominal.gramian.ok && std::isfinite(nominal.gamma) ? std::max(nominal.gamma, 1e-12) : 1.0;
+}
+
+}  // namespace
+
+LoadedProblem load_problem(const std::string& path, const Overrides& overrides) {
+  YAML::Node root = load_yaml_file(path);
+  // The keys with documented defaults can be set whether or not the file spells them out; the
+  // readers below check every key of these sections.
+  apply_overrides(
+      root, overrides, path,
+      {"metric", "disturbance_norm", "riccati", "bisection", "optimizer", "worst_case"});
+  const YamlMap top(root, path);
+  top.allow_only({"system", "channels", "horizon_s", "metric", "disturbance_norm", "uncertainty",
+                  "riccati", "bisection", "optimizer", "worst_case"});
+  LoadedProblem out;
+  out.problem_file = path;
+  out.system_file = top.file_path("system");
+  AnalysisProblem& p = out.problem;
+  p.plant = read_system_file(out.system_file);
+  read_channels(top, p);
+  read_horizon_and_metric(top, p);
+  PdParameterisation pd;
+  read_settings(top, p, pd);
+  validate_horizon(p, path);
+  // Every block is read and checked before the Gramian of the scale reference is integrated.
+  const std::vector<BlockMaker> makers = read_blocks(top, path, p);
+  for (const BlockMaker& make : makers) p.uncertainty.add(make(pd));
+  check_problem_size(p, path);  // does not depend on the reference of the scales
+  pd.reference = multiplier_scale_reference(p);
   p.uncertainty = IqcMultiplier();
   for (const BlockMaker& make : makers) p.uncertainty.add(make(pd));
   return out;

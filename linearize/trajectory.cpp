@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "common/interpolation.hpp"
 
 namespace hale::linearize {
 
@@ -15,9 +16,9 @@ sim::Scenario nominal_scenario(sim::Scenario scenario) {
   return scenario;
 }
 
-NominalTrajectory::NominalTrajectory(const sim::Dynamics& dynamics,
-                                     const sim::SimulationResult& result,
-                                     const std::optional<models::DerivativeIncrements>& model_increments)
+NominalTrajectory::NominalTrajectory(
+    const sim::Dynamics& dynamics, const sim::SimulationResult& result,
+    const std::optional<models::DerivativeIncrements>& model_increments)
     : dynamics_(&dynamics),
       times_(result.state_times_s),
       states_(result.states),
@@ -34,8 +35,7 @@ OperatingPoint NominalTrajectory::at(double t) const {
   HALE_DEMAND(t >= times_.front() - 1e-9 && t <= times_.back() + 1e-9,
               "operating point inside the recorded trajectory");
   // Sample k with t_k <= t < t_k+1 (within round-off of a sample time, that sample itself).
-  const auto it = std::upper_bound(times_.begin(), times_.end(), t + 1e-9);
-  std::size_t k = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, it - times_.begin() - 1));
+  const std::size_t k = last_at_or_below(times_, t + 1e-9);
   OperatingPoint op;
   op.time_s = t;
   op.inputs = inputs_[k];

@@ -6,7 +6,7 @@
 
 #include "common/csv.hpp"
 #include "common/error.hpp"
-#include "models/interpolation.hpp"
+#include "common/interpolation.hpp"
 
 namespace hale::models {
 namespace {
@@ -88,7 +88,8 @@ AirfoilPolar load_airfoil_polar(const std::string& path) {
   const Eigen::VectorXd cl = t.col_in("cl", path, -kMaxSectionCoefficient, kMaxSectionCoefficient);
   const Eigen::VectorXd cd = t.col_in("cd", path, 0.0, kMaxSectionCoefficient);
   const Eigen::VectorXd cm = t.col_in("cm", path, -kMaxSectionCoefficient, kMaxSectionCoefficient);
-  if (a.size() < 4) throw InputError(path, "alpha_deg", std::to_string(a.size()) + " rows", "at least 4 rows");
+  if (a.size() < 4)
+    throw InputError(path, "alpha_deg", std::to_string(a.size()) + " rows", "at least 4 rows");
   std::vector<double> ar(a.size()), clv(a.size()), cdv(a.size()), cmv(a.size());
   for (Eigen::Index i = 0; i < a.size(); ++i) {
     if (i > 0 && !(a(i) > a(i - 1)))
@@ -102,7 +103,8 @@ AirfoilPolar load_airfoil_polar(const std::string& path) {
     cmv[static_cast<std::size_t>(i)] = cm(i);
   }
   if (a(0) > -180.0 + 1e-9 || a(a.size() - 1) < 180.0 - 1e-9)
-    throw InputError(path, "alpha_deg", std::to_string(a(0)) + ".." + std::to_string(a(a.size() - 1)),
+    throw InputError(path, "alpha_deg",
+                     std::to_string(a(0)) + ".." + std::to_string(a(a.size() - 1)),
                      "a table covering -180..180 deg (post-stall included)");
   std::string name = path.substr(path.find_last_of('/') + 1);
   return {name, ar, clv, cdv, cmv};

@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "common/error.hpp"
+#include "common/interpolation.hpp"
 
 namespace hale::models {
 namespace {
@@ -26,23 +27,23 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
 // Section properties at |y|, linear between stations (the stations span is checked on loading).
 BeamStation section_at(const std::vector<BeamStation>& stations, double y_m) {
   const double y = std::clamp(y_m, stations.front().y_m, stations.back().y_m);
-  std::size_t i = 0;
-  while (i + 2 < stations.size() && y > stations[i + 1].y_m) ++i;
-  const BeamStation& a = stations[i];
-  const BeamStation& b = stations[i + 1];
-  const double t = (y - a.y_m) / (b.y_m - a.y_m);
-  const auto lerp = [t](double p, double q) { return p + t * (q - p); };
+  std::vector<double> ys;
+  for (const BeamStation& st : stations) ys.push_back(st.y_m);
+  const Segment seg = locate_clamped(ys, y);
+  const BeamStation& a = stations[seg.index];
+  const BeamStation& b = stations[seg.index + 1];
+  const auto at = [w = seg.weight](double p, double q) { return lerp(p, q, w); };
   BeamStation s;
   s.y_m = y;
-  s.elastic_axis_x_m = lerp(a.elastic_axis_x_m, b.elastic_axis_x_m);
-  s.elastic_axis_z_m = lerp(a.elastic_axis_z_m, b.elastic_axis_z_m);
-  s.ei_flap_nm2 = lerp(a.ei_flap_nm2, b.ei_flap_nm2);
-  s.ei_lag_nm2 = lerp(a.ei_lag_nm2, b.ei_lag_nm2);
-  s.gj_nm2 = lerp(a.gj_nm2, b.gj_nm2);
-  s.ea_n = lerp(a.ea_n, b.ea_n);
-  s.mass_per_length_kgpm = lerp(a.mass_per_length_kgpm, b.mass_per_length_kgpm);
-  s.torsional_inertia_kgm2pm = lerp(a.torsional_inertia_kgm2pm, b.torsional_inertia_kgm2pm);
-  s.cg_offset_m = lerp(a.cg_offset_m, b.cg_offset_m);
+  s.elastic_axis_x_m = at(a.elastic_axis_x_m, b.elastic_axis_x_m);
+  s.elastic_axis_z_m = at(a.elastic_axis_z_m, b.elastic_axis_z_m);
+  s.ei_flap_nm2 = at(a.ei_flap_nm2, b.ei_flap_nm2);
+  s.ei_lag_nm2 = at(a.ei_lag_nm2, b.ei_lag_nm2);
+  s.gj_nm2 = at(a.gj_nm2, b.gj_nm2);
+  s.ea_n = at(a.ea_n, b.ea_n);
+  s.mass_per_length_kgpm = at(a.mass_per_length_kgpm, b.mass_per_length_kgpm);
+  s.torsional_inertia_kgm2pm = at(a.torsional_inertia_kgm2pm, b.torsional_inertia_kgm2pm);
+  s.cg_offset_m = at(a.cg_offset_m, b.cg_offset_m);
   return s;
 }
 

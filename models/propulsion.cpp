@@ -12,7 +12,7 @@
 
 #include "common/csv.hpp"
 #include "common/error.hpp"
-#include "models/interpolation.hpp"
+#include "common/interpolation.hpp"
 
 namespace hale::models {
 namespace {
@@ -33,9 +33,9 @@ double table_value(std::span<const double> j, std::span<const double> y, double 
 
 // Ranges of propulsion.yaml: room for any propeller aircraft, from a hand-launched drone to a
 // turboprop, while a unit slip (rpm for rev/s, mm for m) is refused.
-constexpr double kMaxCoefficient = 1.0;    // |C_T|, |C_P| of the windmilling limits
+constexpr double kMaxCoefficient = 1.0;  // |C_T|, |C_P| of the windmilling limits
 constexpr double kMaxTimeConstantS = 100.0;
-constexpr double kMaxSpeedRps = 1000.0;    // 60000 rpm
+constexpr double kMaxSpeedRps = 1000.0;  // 60000 rpm
 constexpr double kMaxDiameterM = 20.0;
 constexpr std::size_t kMaxPropellers = 100;
 
@@ -148,12 +148,10 @@ PropulsionParams load_propulsion(const YamlMap& root) {
   const YamlMap motor_map = root.map("motor");
   motor_map.allow_only({"time_constant_s", "speed_min_rps", "speed_max_rps"});
   MotorParams motor;
-  motor.time_constant_s =
-      above_at_most(motor_map, "time_constant_s", 0.0, kMaxTimeConstantS, "0");
+  motor.time_constant_s = above_at_most(motor_map, "time_constant_s", 0.0, kMaxTimeConstantS, "0");
   motor.speed_min_rps = motor_map.number_in("speed_min_rps", 0.0, kMaxSpeedRps);
-  motor.speed_max_rps =
-      above_at_most(motor_map, "speed_max_rps", motor.speed_min_rps, kMaxSpeedRps,
-                    "speed_min_rps = " + number_text(motor.speed_min_rps));
+  motor.speed_max_rps = above_at_most(motor_map, "speed_max_rps", motor.speed_min_rps, kMaxSpeedRps,
+                                      "speed_min_rps = " + number_text(motor.speed_min_rps));
 
   const YamlList list = root.list("propellers");
   if (list.size() == 0 || list.size() > kMaxPropellers)

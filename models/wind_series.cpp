@@ -5,7 +5,7 @@
 
 #include "common/csv.hpp"
 #include "common/error.hpp"
-#include "models/interpolation.hpp"
+#include "common/interpolation.hpp"
 
 namespace hale::models {
 namespace {

@@ -1,6 +1,6 @@
 # Monte-Carlo campaigns: dispersions, seeding, OpenMP execution, journal, statistics.
 add_library(hale_montecarlo
-  campaign.cpp command.cpp dispersion.cpp engine.cpp interrupt.cpp journal.cpp progress.cpp
+  campaign.cpp command.cpp dispersion.cpp engine.cpp journal.cpp progress.cpp
   record.cpp run_status.cpp sampling.cpp statistics.cpp summary.cpp)
 target_include_directories(hale_montecarlo PUBLIC ${HALE_SOURCE_DIR})
 target_link_libraries(hale_montecarlo

@@ -9,8 +9,8 @@
 #include "common/csv.hpp"
 #include "common/error.hpp"
 #include "common/input_file.hpp"
+#include "common/interrupt.hpp"
 #include "montecarlo/engine.hpp"
-#include "montecarlo/interrupt.hpp"
 #include "montecarlo/sampling.hpp"
 
 namespace hale::mc {

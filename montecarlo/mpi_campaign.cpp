@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "common/timing.hpp"
 
 namespace hale::mc {
 namespace {
@@ -90,7 +91,7 @@ CampaignOutcome run_campaign_mpi(const Campaign& campaign, const RunFunction& ru
   }
   MPI_Bcast(&complete, 1, MPI_INT, 0, comm);
   outcome.state = complete ? CampaignState::kComplete : CampaignState::kInterrupted;
-  outcome.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  outcome.wall_s = seconds_since(start);
   return outcome;
 }
 

@@ -10,6 +10,7 @@
 #include "cli/app/requests.hpp"
 #include "common/csv.hpp"
 #include "common/error.hpp"
+#include "common/interrupt.hpp"
 #include "common/mat_io.hpp"
 #include "iqc/analysis.hpp"
 #include "iqc/problem_file.hpp"
@@ -89,12 +90,14 @@ void write_system_arrays(const std::string& path, const py::dict& system) {
 }
 
 py::dict iqc(const py::object& problem, const py::object& system, const py::object& overrides,
-             const py::object& bound, const py::object& threads, bool worst_case) {
+             const py::object& bound, const py::object& threads, bool worst_case, bool nominal) {
   // Plain values, not std::optional (GCC 12 reports them as maybe uninitialised).
   const bool has_bound = !bound.is_none(), has_threads = !threads.is_none();
   const double b = has_bound ? bound.cast<double>() : 0.0;
   const int k = has_threads ? threads.cast<int>() : 0;
   if (has_bound) iqc::check_uncertainty_bound(b, "--bound");
+  if (has_bound && nominal)
+    throw InputError("iqc", "nominal", "True", "no bound (nominal analyses Delta = 0)");
   if (has_threads) iqc::check_threads_option(k, "--threads");
   Overrides items = to_overrides(overrides);
   std::optional<TemporaryFolder> folder;
@@ -133,14 +136,18 @@ py::dict iqc(const py::object& problem, const py::object& system, const py::obje
   nlohmann::json record;
   {
     py::gil_scoped_release release;
+    const InterruptGuard guard;  // Ctrl-C stops the search (no bound) and raises below
+    InterruptGuard::reset();
     iqc::LoadedProblem loaded = iqc::load_problem(problem_file, items);
     p = std::move(loaded.problem);
     if (has_threads) p.settings.optimizer.threads = k;
     if (has_bound) app::set_uncertainty_bound(p, problem_file, b);
+    if (nominal) p = iqc::nominal_part(p);  // as hale iqc --nominal
     r = iqc::analyse(p);
     record = iqc::to_json(r, p);
     if (worst_case && r.feasible) table = app::worst_case_table(p, r);
   }
+  raise_if_interrupted("IQC analysis interrupted (no bound)");
   raise_pending_signals();
   py::dict out = to_python(record);
   if (problem_is_file) {
@@ -166,12 +173,13 @@ py::dict iqc(const py::object& problem, const py::object& system, const py::obje
 void bind_iqc(py::module_& m) {
   m.def("iqc", &iqc, py::arg("problem") = py::none(), py::arg("system") = py::none(),
         py::arg("overrides") = py::none(), py::arg("bound") = py::none(),
-        py::arg("threads") = py::none(), py::arg("worst_case") = true,
+        py::arg("threads") = py::none(), py::arg("worst_case") = true, py::arg("nominal") = false,
         "The finite-horizon IQC analysis of `hale iqc --json`: problem is a problem file, or with "
         "system (a "
         "dict of arrays t, A, B, C, D as (N, rows, cols)) a dict of the problem file's keys. "
         "Returns the JSON "
-        "record (feasible, bound, gamma, reason, ...) and worst_case {names, time_s, values}.");
+        "record (feasible, bound, gamma, reason, ...) and worst_case {names, time_s, values}; "
+        "nominal=True: Delta = 0 (hale iqc --nominal).");
   m.def(
       "read_system",
       [](const py::object& path) {

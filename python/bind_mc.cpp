@@ -9,9 +9,9 @@
 
 #include "cli/takeoff_binding.hpp"
 #include "common/error.hpp"
+#include "common/interrupt.hpp"
 #include "montecarlo/command.hpp"
 #include "montecarlo/engine.hpp"
-#include "montecarlo/interrupt.hpp"
 #include "montecarlo/record.hpp"
 #include "python/bindings.hpp"
 #include "python/convert.hpp"
@@ -123,13 +123,13 @@ py::dict monte_carlo(const py::object& campaign, const py::object& out, const py
   std::ostringstream text;
   int code = 0;
   {
-    // Ctrl-C while the campaign runs: the engine's handler (mc::InterruptGuard) stops it between
+    // Ctrl-C while the campaign runs: the engine's handler (InterruptGuard) stops it between
     // runs, as for `hale mc`, with every finished record in the journal.
     py::gil_scoped_release release;
-    mc::InterruptGuard::reset();
+    InterruptGuard::reset();
     code = mc::run_campaign_command(o, cli::bind_takeoff, text, execution);
   }
-  if (code == mc::kExitInterrupted) {
+  if (code == kExitInterrupted) {
     const std::string message = "campaign interrupted after " + std::to_string(outcome.ran) +
                                 " runs; " + std::to_string(outcome.resumed + outcome.ran) + " of " +
                                 std::to_string(outcome.runs) + " are in " + o.out_dir +

@@ -7,6 +7,7 @@
 #include "cli/study/study.hpp"
 #include "cli/study/study_config.hpp"
 #include "common/error.hpp"
+#include "common/interrupt.hpp"
 #include "python/bindings.hpp"
 #include "python/convert.hpp"
 
@@ -33,9 +34,13 @@ py::dict run_study_binding(const py::object& config, const py::object& out, bool
   int code = 0;
   {
     py::gil_scoped_release release;
+    InterruptGuard::reset();  // run_study's own guard stops it between steps on Ctrl-C
     const auto c = study::load_study_config(file, items);
     code = study::run_study(c, o, std::cerr);  // progress on stderr, as hale study
   }
+  if (code == kExitInterrupted)
+    raise_if_interrupted("study interrupted; the steps finished before are kept in " + o.out_dir +
+                         " (continue with resume=True)");
   raise_pending_signals();
   py::dict result;
   result["exit_code"] = code;

@@ -4,6 +4,7 @@
 #include <map>
 
 #include "common/error.hpp"
+#include "common/interrupt.hpp"
 
 namespace hale::python {
 
@@ -129,6 +130,13 @@ std::string to_path(const py::handle& path) {
 
 void raise_pending_signals() {
   if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+}
+
+void raise_if_interrupted(const std::string& message) {
+  if (!interrupt_requested()) return;
+  InterruptGuard::reset();
+  PyErr_SetString(PyExc_KeyboardInterrupt, message.c_str());
+  throw py::error_already_set();
 }
 
 }  // namespace hale::python

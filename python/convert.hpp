@@ -50,4 +50,8 @@ std::string to_path(const py::handle& path);
 // becomes KeyboardInterrupt now.
 void raise_pending_signals();
 
+// After a call that ran under an InterruptGuard (common/interrupt.hpp): if Ctrl-C raised its
+// flag, the flag is cleared and KeyboardInterrupt(message) is raised.
+void raise_if_interrupted(const std::string& message);
+
 }  // namespace hale::python

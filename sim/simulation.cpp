@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "common/timing.hpp"
 #include "fcs/flight_control_computer.hpp"
 #include "models/sensor.hpp"
 #include "models/turbulence.hpp"
@@ -37,18 +38,75 @@ fcs::Measurements to_measurements(const models::SensorSample& s) {
 
 long to_tick(double time_s, double dt) { return std::lround(time_s / dt); }
 
-// The output channels and how each is computed from the current state.
+// What one recorded sample is computed from.
+struct RecordedSample {
+  double t = 0.0;
+  const Eigen::VectorXd* x = nullptr;
+  const ControlInputs* u = nullptr;  // the commands the FCS holds
+  const EvaluationRecord* rec = nullptr;
+  const StateLayout* layout = nullptr;
+  Eigen::Vector3d v_e = Eigen::Vector3d::Zero();   // earth-axes velocity
+  Eigen::Vector3d wind = Eigen::Vector3d::Zero();  // earth axes
+  double tip_deflection_m = 0.0;
+  bool on_trailer = false;
+  [[nodiscard]] double state(Eigen::Index i) const { return (*x)(i); }
+  [[nodiscard]] double deg(Eigen::Index i) const { return (*x)(i)*kRadToDeg; }
+  [[nodiscard]] double actuator_deg(Control c) const { return deg(layout->actuator(c)); }
+};
+
+// The fixed output channels: each name with how its value is computed, in one list.
+struct FixedChannel {
+  const char* name;
+  double (*value)(const RecordedSample&);
+};
+constexpr FixedChannel kFixedChannels[] = {
+    {"time_s", [](const RecordedSample& s) { return s.t; }},
+    {"x_e_m", [](const RecordedSample& s) { return s.state(0); }},
+    {"altitude_m", [](const RecordedSample& s) { return -s.state(2); }},
+    {"veas_mps", [](const RecordedSample& s) { return s.rec->veas_mps; }},
+    {"tas_mps", [](const RecordedSample& s) { return s.rec->tas_mps; }},
+    {"alpha_deg", [](const RecordedSample& s) { return s.rec->alpha_rad * kRadToDeg; }},
+    {"beta_deg", [](const RecordedSample& s) { return s.rec->beta_rad * kRadToDeg; }},
+    {"pitch_deg", [](const RecordedSample& s) { return s.deg(StateLayout::kEuler + 1); }},
+    {"roll_deg", [](const RecordedSample& s) { return s.deg(StateLayout::kEuler); }},
+    {"yaw_deg", [](const RecordedSample& s) { return s.deg(StateLayout::kEuler + 2); }},
+    {"pitch_rate_dps", [](const RecordedSample& s) { return s.deg(StateLayout::kRate + 1); }},
+    {"roll_rate_dps", [](const RecordedSample& s) { return s.deg(StateLayout::kRate); }},
+    {"yaw_rate_dps", [](const RecordedSample& s) { return s.deg(StateLayout::kRate + 2); }},
+    {"flight_path_deg",
+     [](const RecordedSample& s) {
+       return std::atan2(-s.v_e.z(), std::hypot(s.v_e.x(), s.v_e.y())) * kRadToDeg;
+     }},
+    {"climb_rate_mps", [](const RecordedSample& s) { return -s.v_e.z(); }},
+    {"elevator_deg", [](const RecordedSample& s) { return s.actuator_deg(Control::kElevator); }},
+    {"aileron_deg", [](const RecordedSample& s) { return s.actuator_deg(Control::kAileron); }},
+    {"rudder_deg", [](const RecordedSample& s) { return s.actuator_deg(Control::kRudder); }},
+    {"elevator_cmd_deg",
+     [](const RecordedSample& s) { return s.u->surface_commands_rad[0] * kRadToDeg; }},
+    {"aileron_cmd_deg",
+     [](const RecordedSample& s) { return s.u->surface_commands_rad[1] * kRadToDeg; }},
+    {"rudder_cmd_deg",
+     [](const RecordedSample& s) { return s.u->surface_commands_rad[2] * kRadToDeg; }},
+    {"throttle", [](const RecordedSample& s) { return s.u->throttle; }},
+    {"motor_speed_rps", [](const RecordedSample& s) { return s.state(s.layout->motor()); }},
+    {"thrust_n", [](const RecordedSample& s) { return s.rec->thrust_n; }},
+    {"shaft_power_w", [](const RecordedSample& s) { return s.rec->shaft_power_w; }},
+    {"tip_deflection_m", [](const RecordedSample& s) { return s.tip_deflection_m; }},
+    {"wing_cl", [](const RecordedSample& s) { return s.rec->aero.wing_cl; }},
+    {"wind_north_mps", [](const RecordedSample& s) { return s.wind.x(); }},
+    {"wind_east_mps", [](const RecordedSample& s) { return s.wind.y(); }},
+    {"wind_down_mps", [](const RecordedSample& s) { return s.wind.z(); }},
+    {"on_trailer", [](const RecordedSample& s) { return s.on_trailer ? 1.0 : 0.0; }},
+};
+
+// The output channels and how each is computed from the current state: the fixed channels, then
+// the wing loads at the load stations, the measured sensor signals, the FCS's signals, the modal
+// coordinates and (last, so that the other columns keep their places) the disk's input.
 class Recorder {
-public:
+ public:
   Recorder(const Dynamics& d, bool with_fcs, bool with_disk)
       : d_(d), with_fcs_(with_fcs), with_disk_(with_disk) {
-    names_ = {"time_s",          "x_e_m",          "altitude_m",      "veas_mps",       "tas_mps",
-              "alpha_deg",       "beta_deg",       "pitch_deg",       "roll_deg",       "yaw_deg",
-              "pitch_rate_dps",  "roll_rate_dps",  "yaw_rate_dps",    "flight_path_deg", "climb_rate_mps",
-              "elevator_deg",    "aileron_deg",    "rudder_deg",      "elevator_cmd_deg", "aileron_cmd_deg",
-              "rudder_cmd_deg",  "throttle",       "motor_speed_rps", "thrust_n",       "shaft_power_w",
-              "tip_deflection_m", "wing_cl",       "wind_north_mps",  "wind_east_mps",  "wind_down_mps",
-              "on_trailer"};
+    for (const FixedChannel& c : kFixedChannels) names_.emplace_back(c.name);
     for (const auto& cut : d.aircraft().load_stations) {
       std::ostringstream y;
       y << cut.y_m;
@@ -57,13 +115,14 @@ public:
       names_.push_back("torsion_y" + y.str() + "_nm");
     }
     for (std::size_t c = 0; c < models::kSensorChannelCount; ++c)
-      names_.push_back("measured_" + std::string(models::sensor_channel_name(static_cast<SensorChannel>(c))) +
-                       "_" + std::string(models::sensor_channel_unit(static_cast<SensorChannel>(c))));
+      names_.push_back(
+          "measured_" + std::string(models::sensor_channel_name(static_cast<SensorChannel>(c))) +
+          "_" + std::string(models::sensor_channel_unit(static_cast<SensorChannel>(c))));
     if (with_fcs_)
       for (const auto& s : fcs::FlightControlComputer::signal_info())
         names_.push_back("fcs_" + std::string(s.name));  // FCS signal names carry their units
     for (int i = 0; i < d.layout().n_modes(); ++i) names_.push_back("eta" + std::to_string(i + 1));
-    if (with_disk_) names_.emplace_back("elevator_disk_input_deg");  // last: other lists unchanged
+    if (with_disk_) names_.emplace_back("elevator_disk_input_deg");
     xdot_ = Eigen::VectorXd::Zero(d.layout().size());
   }
 
@@ -71,28 +130,24 @@ public:
 
   // u: the commands the FCS holds; applied: what the actuators receive (u but for the elevator
   // disk's perturbation).
-  void record(double t, const Eigen::VectorXd& x, const ControlInputs& u, const ControlInputs& applied,
-              DynamicsContext& ctx, const models::SensorSample& measured,
-              const fcs::FlightControlComputer* fcc) {
+  void record(double t, const Eigen::VectorXd& x, const ControlInputs& u,
+              const ControlInputs& applied, DynamicsContext& ctx,
+              const models::SensorSample& measured, const fcs::FlightControlComputer* fcc) {
     d_.derivative(t, x, applied, ctx, xdot_);
     const auto& layout = d_.layout();
-    const auto& rec = ctx.record;
-    const Eigen::Matrix3d c_eb = Dynamics::body_to_earth(x);
-    const Eigen::Vector3d v_e = c_eb * x.segment<3>(StateLayout::kVelocity);
-    const Eigen::Vector3d wind = ctx.wind.at(t, x.segment<3>(StateLayout::kPosition));
-    const double ground_speed = std::hypot(v_e.x(), v_e.y());
-    std::vector<double> row = {
-        t, x(0), -x(2), rec.veas_mps, rec.tas_mps, rec.alpha_rad * kRadToDeg, rec.beta_rad * kRadToDeg,
-        x(StateLayout::kEuler + 1) * kRadToDeg, x(StateLayout::kEuler) * kRadToDeg,
-        x(StateLayout::kEuler + 2) * kRadToDeg, x(StateLayout::kRate + 1) * kRadToDeg,
-        x(StateLayout::kRate) * kRadToDeg, x(StateLayout::kRate + 2) * kRadToDeg,
-        std::atan2(-v_e.z(), ground_speed) * kRadToDeg, -v_e.z(),
-        x(layout.actuator(Control::kElevator)) * kRadToDeg, x(layout.actuator(Control::kAileron)) * kRadToDeg,
-        x(layout.actuator(Control::kRudder)) * kRadToDeg, u.surface_commands_rad[0] * kRadToDeg,
-        u.surface_commands_rad[1] * kRadToDeg, u.surface_commands_rad[2] * kRadToDeg, u.throttle,
-        x(layout.motor()), rec.thrust_n, rec.shaft_power_w,
-        tip_deflection_m(d_.aircraft(), x.segment(layout.eta(), layout.n_modes())), rec.aero.wing_cl,
-        wind.x(), wind.y(), wind.z(), ctx.on_trailer ? 1.0 : 0.0};
+    RecordedSample s;
+    s.t = t;
+    s.x = &x;
+    s.u = &u;
+    s.rec = &ctx.record;
+    s.layout = &layout;
+    s.v_e = Dynamics::body_to_earth(x) * x.segment<3>(StateLayout::kVelocity);
+    s.wind = ctx.wind.at(t, x.segment<3>(StateLayout::kPosition));
+    s.tip_deflection_m = tip_deflection_m(d_.aircraft(), x.segment(layout.eta(), layout.n_modes()));
+    s.on_trailer = ctx.on_trailer;
+    std::vector<double> row;
+    row.reserve(names_.size());
+    for (const FixedChannel& c : kFixedChannels) row.push_back(c.value(s));
     for (const auto& l : recover_wing_loads(d_, x, xdot_, ctx)) {
       row.push_back(l.bending_moment_nm);
       row.push_back(l.shear_n);
@@ -100,21 +155,23 @@ public:
     }
     for (double m : measured) row.push_back(m);
     if (with_fcs_ && fcc != nullptr)
-      for (double s : fcc->signals()) row.push_back(s);
+      for (double v : fcc->signals()) row.push_back(v);
     for (int i = 0; i < layout.n_modes(); ++i) row.push_back(x(layout.eta() + i));
     if (with_disk_) row.push_back(applied.surface_commands_rad[kElevator] * kRadToDeg);
+    HALE_DEMAND(row.size() == names_.size(), "a recorded row has a value for every channel");
     rows_.push_back(std::move(row));
   }
 
   [[nodiscard]] Eigen::MatrixXd matrix() const {
-    Eigen::MatrixXd m(static_cast<Eigen::Index>(rows_.size()), static_cast<Eigen::Index>(names_.size()));
+    Eigen::MatrixXd m(static_cast<Eigen::Index>(rows_.size()),
+                      static_cast<Eigen::Index>(names_.size()));
     for (std::size_t r = 0; r < rows_.size(); ++r)
       for (std::size_t c = 0; c < names_.size(); ++c)
         m(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = rows_[r][c];
     return m;
   }
 
-private:
+ private:
   const Dynamics& d_;
   bool with_fcs_;
   bool with_disk_;
@@ -126,10 +183,11 @@ private:
 // The elevator disk element about the nominal command: over tick k it holds e_k = u_k - ref_k and
 // the actuator receives ref_k + y(tau), tau into the sample.
 class DiskAboutNominal {
-public:
+ public:
   DiskAboutNominal(const ElevatorDisk& disk, std::shared_ptr<const std::vector<double>> reference)
       : element_(disk), reference_rad_(std::move(reference)) {
-    HALE_DEMAND(reference_rad_ && !reference_rad_->empty(), "a nominal elevator command for the disk");
+    HALE_DEMAND(reference_rad_ && !reference_rad_->empty(),
+                "a nominal elevator command for the disk");
   }
 
   void begin_tick(long k, const ControlInputs& command) {
@@ -143,7 +201,7 @@ public:
   }
   void end_tick(double dt_s) noexcept { element_.end_sample(dt_s); }
 
-private:
+ private:
   ElevatorDiskElement element_;
   std::shared_ptr<const std::vector<double>> reference_rad_;
   double ref_rad_ = 0.0;
@@ -152,10 +210,12 @@ private:
 std::optional<DiskAboutNominal> disk_of(const Scenario& sc) {
   if (!sc.elevator_disk) return std::nullopt;
   if (!sc.laws)
-    throw InputError(sc.file, "elevator_disk", describe(*sc.elevator_disk),
-                     "flight-control laws (with fcs: none there is no elevator command to perturb)");
+    throw InputError(
+        sc.file, "elevator_disk", describe(*sc.elevator_disk),
+        "flight-control laws (with fcs: none there is no elevator command to perturb)");
   auto reference = sc.elevator_disk->reference_command_rad;
-  if (!reference) reference = std::make_shared<const std::vector<double>>(nominal_elevator_commands(sc));
+  if (!reference)
+    reference = std::make_shared<const std::vector<double>>(nominal_elevator_commands(sc));
   return DiskAboutNominal(*sc.elevator_disk, std::move(reference));
 }
 
@@ -172,11 +232,16 @@ double lowest_height(const Dynamics& d, const Eigen::VectorXd& x, const Dynamics
 
 const char* to_string(RunStatus status) {
   switch (status) {
-    case RunStatus::kOk: return "ok";
-    case RunStatus::kGroundContact: return "ground_contact";
-    case RunStatus::kDiverged: return "diverged";
-    case RunStatus::kSolverError: return "solver_error";
-    case RunStatus::kTrimFailed: return "trim_failed";
+    case RunStatus::kOk:
+      return "ok";
+    case RunStatus::kGroundContact:
+      return "ground_contact";
+    case RunStatus::kDiverged:
+      return "diverged";
+    case RunStatus::kSolverError:
+      return "solver_error";
+    case RunStatus::kTrimFailed:
+      return "trim_failed";
   }
   return "unknown";
 }
@@ -216,12 +281,14 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& options) 
   if (sc.wind.gust) res.gust_amplitude_mps = sc.wind.gust->amplitude_mps;
   if (sc.wind.enabled && sc.wind.series) ctx.wind.series.push_back(*sc.wind.series);
   if (sc.wind.enabled && sc.wind.turbulence)
-    ctx.wind.series.push_back(models::generate_dryden_series(*sc.wind.turbulence, sc.seed, sc.run_index));
+    ctx.wind.series.push_back(
+        models::generate_dryden_series(*sc.wind.turbulence, sc.seed, sc.run_index));
 
   const double dt = sc.sample_period_s;
   const long end_tick = to_tick(sc.end_s, dt);
   const long release_tick = sc.on_trailer ? to_tick(sc.release_s, dt) : -1;
-  const long gust_tick = (sc.wind.enabled && sc.wind.gust) ? to_tick(sc.wind.gust->start_time_s, dt) : -1;
+  const long gust_tick =
+      (sc.wind.enabled && sc.wind.gust) ? to_tick(sc.wind.gust->start_time_s, dt) : -1;
 
   Eigen::VectorXd x = res.trim.state;
   ControlInputs u = res.trim.inputs;
@@ -249,8 +316,9 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& options) 
       p.throttle = trim_u.throttle + f * (sc.throttle.target - trim_u.throttle);
     }
     p.veas_ref_mps = sc.veas_ref_mps;
-    p.pitch_attitude_cmd_rad = (sc.rotation.enabled && t >= sc.rotation.time_s) ? sc.rotation.pitch_rad
-                                                                                 : res.trim.pitch_rad;
+    p.pitch_attitude_cmd_rad = (sc.rotation.enabled && t >= sc.rotation.time_s)
+                                   ? sc.rotation.pitch_rad
+                                   : res.trim.pitch_rad;
     if (sc.climb_rate_ref_mps) {
       p.climb_rate_given = true;
       p.climb_rate_ref_mps = *sc.climb_rate_ref_mps;
@@ -281,15 +349,16 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& options) 
   IntegratorOptions solver = sc.solver;
   if (sc.scale_tolerances_by_state) solver.absolute_tolerance_scales = layout.tolerance_scales();
   double tick_start_s = 0.0;  // the elevator disk's command varies inside the sample
-  CvodeIntegrator integ(layout.size(),
-                        [&](double t, const Eigen::Ref<const Eigen::VectorXd>& xs, Eigen::Ref<Eigen::VectorXd> xd) {
-                          if (disk)
-                            dyn.derivative(t, xs, disk->applied(u, t - tick_start_s), ctx, xd);
-                          else
-                            dyn.derivative(t, xs, u, ctx, xd);
-                          return xd.allFinite() ? 0 : 1;
-                        },
-                        solver);
+  CvodeIntegrator integ(
+      layout.size(),
+      [&](double t, const Eigen::Ref<const Eigen::VectorXd>& xs, Eigen::Ref<Eigen::VectorXd> xd) {
+        if (disk)
+          dyn.derivative(t, xs, disk->applied(u, t - tick_start_s), ctx, xd);
+        else
+          dyn.derivative(t, xs, u, ctx, xd);
+        return xd.allFinite() ? 0 : 1;
+      },
+      solver);
   Recorder recorder(dyn, fcc.has_value(), disk.has_value());
   res.channels = recorder.names();
   res.min_altitude_after_release_m = -x(StateLayout::kPosition + 2);
@@ -305,7 +374,8 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& options) 
     if (k == gust_tick) {
       start_gust(dyn, x, ctx);
       std::ostringstream s;
-      s << "1-cos gust H = " << sc.wind.gust->gradient_m << " m, U_ds = " << sc.wind.gust->amplitude_mps << " m/s";
+      s << "1-cos gust H = " << sc.wind.gust->gradient_m
+        << " m, U_ds = " << sc.wind.gust->amplitude_mps << " m/s";
       res.events.push_back({t, "gust_start", s.str()});
       restart = true;
     }
@@ -358,7 +428,8 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& options) 
       break;
     }
     if (!ctx.on_trailer) {
-      res.min_altitude_after_release_m = std::min(res.min_altitude_after_release_m, -x(StateLayout::kPosition + 2));
+      res.min_altitude_after_release_m =
+          std::min(res.min_altitude_after_release_m, -x(StateLayout::kPosition + 2));
       const double low = lowest_height(dyn, x, ctx);
       if (low < 0.0) {
         res.status = RunStatus::kGroundContact;
@@ -374,7 +445,7 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& options) 
   res.end_time_s = t;
   res.history = recorder.matrix();
   res.solver = integ.stats();
-  res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  res.wall_time_s = seconds_since(wall_start);
   return res;
 }
 

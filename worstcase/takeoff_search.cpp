@@ -16,6 +16,7 @@
 
 #include "common/csv.hpp"
 #include "common/error.hpp"
+#include "common/interpolation.hpp"
 #include "models/gust.hpp"
 #include "models/wind_series.hpp"
 #include "sim/scenario_cache.hpp"
@@ -156,11 +157,8 @@ class Search {
   double envelope_at(double t) const {
     const auto& ts = s_.envelope_times_s;
     if (ts.empty()) return 0.0;
-    if (t <= ts.front()) return s_.envelope_m.front();
-    if (t >= ts.back()) return s_.envelope_m.back();
-    const auto k = static_cast<std::size_t>(std::upper_bound(ts.begin(), ts.end(), t) - ts.begin());
-    const double w = (t - ts[k - 1]) / (ts[k] - ts[k - 1]);
-    return (1.0 - w) * s_.envelope_m[k - 1] + w * s_.envelope_m[k];
+    if (ts.size() == 1) return s_.envelope_m.front();
+    return interpolate(s_.envelope_m, locate_clamped(ts, t));  // held outside
   }
 
   bool has_reference(const std::vector<double>& params) {
@@ -462,7 +460,8 @@ void write_realisation(const TakeoffSearchSettings& s, const TakeoffSearchResult
     root["elevator_disk"] = d;
   }
   std::ostringstream yaml;
-  yaml << "# The worst realisation found by hale worst-case; replay: " << replay_command(s, r, dir) << "\n"
+  yaml << "# The worst realisation found by hale worst-case; replay: " << replay_command(s, r, dir)
+       << "\n"
        << root << "\n";
   write_text_file(dir + "/scenario.yaml", yaml.str());
   nlohmann::json j;

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "common/error.hpp"
+#include "common/interpolation.hpp"
 
 namespace hale::worstcase {
 namespace {
@@ -12,12 +13,10 @@ namespace {
 double sample_at(const iqc::Signal& s, int channel, double t) {
   const auto& ts = s.times_s;
   if (ts.empty() || t < ts.front() || t > ts.back()) return 0.0;
-  const auto it = std::upper_bound(ts.begin(), ts.end(), t);
-  const std::size_t k = it == ts.end() ? ts.size() - 1 : static_cast<std::size_t>(it - ts.begin());
-  if (k == 0) return s.values(0, channel);
-  const double w = (t - ts[k - 1]) / (ts[k] - ts[k - 1]);
-  return (1.0 - w) * s.values(static_cast<Eigen::Index>(k - 1), channel) +
-         w * s.values(static_cast<Eigen::Index>(k), channel);
+  if (ts.size() == 1) return s.values(0, channel);
+  const Segment g = locate(ts, t);
+  const auto k = static_cast<Eigen::Index>(g.index);
+  return lerp(s.values(k, channel), s.values(k + 1, channel), g.weight);
 }
 }  // namespace
 

@@ -13,6 +13,8 @@
 #include "common/csv.hpp"
 #include "common/error.hpp"
 #include "common/input_file.hpp"
+#include "common/interrupt.hpp"
+#include "common/timing.hpp"
 #include "montecarlo/campaign.hpp"
 
 namespace hale::study {
@@ -29,8 +31,9 @@ json read_study_record(const std::string& path) {
     if (!j.is_object()) throw InputError(path, "", "", "a JSON object written by hale study");
     return j;
   } catch (const json::exception& e) {
-    throw InputError(path, "", "", std::string("a JSON record written by hale study (") + e.what() +
-                                       "); remove the folder or use another --out");
+    throw InputError(path, "", "",
+                     std::string("a JSON record written by hale study (") + e.what() +
+                         "); remove the folder or use another --out");
   }
 }
 
@@ -49,18 +52,20 @@ std::string fingerprint(const StudyConfig& c) {
   const fs::path parent = fs::path(c.file).parent_path();
   const std::string folder = parent.empty() ? std::string(".") : parent.string();
   if (m.contains("data_files")) {
-    const auto changes =
-        mc::data_file_changes(mc::data_files_from_json(m["data_files"], marker), c.data_files, folder, "the study");
+    const auto changes = mc::data_file_changes(mc::data_files_from_json(m["data_files"], marker),
+                                               c.data_files, folder, "the study");
     if (!changes.empty()) {
       std::string text;
       for (const auto& line : changes) text += (text.empty() ? "" : "; ") + line;
       throw InputError(marker + ": " + text +
-                       ": resuming would keep steps computed with other data (restore the file, or use another --out)");
+                       ": resuming would keep steps computed with other data (restore the file, or "
+                       "use another --out)");
     }
   } else if (!c.data_files.empty()) {
-    throw InputError(out_dir, "--resume", m.value("fingerprint", ""),
-                     "a study that lists its data files (this one was started by an earlier version, so its "
-                     "steps may rest on other data; use another --out)");
+    throw InputError(
+        out_dir, "--resume", m.value("fingerprint", ""),
+        "a study that lists its data files (this one was started by an earlier version, so its "
+        "steps may rest on other data; use another --out)");
   }
   throw InputError(out_dir, "--resume", m.value("fingerprint", ""),
                    "a study made from the same study file and settings (fingerprint " + fp + ")");
@@ -82,14 +87,16 @@ int run_study(const StudyConfig& c, const StudyOptions& o, std::ostream& log) {
   const std::string marker = o.out_dir + "/study.json";
   if (fs::exists(marker) && !o.resume) {
     // A finished or interrupted study is never overwritten silently.
-    throw InputError(o.out_dir, "--out", o.out_dir, "an empty folder, or --resume to continue the study in it");
+    throw InputError(o.out_dir, "--out", o.out_dir,
+                     "an empty folder, or --resume to continue the study in it");
   }
   if (o.resume && fs::exists(marker)) {
     const json m = read_study_record(marker);
     if (m.value("fingerprint", "") != fp) refuse_resume(c, o.out_dir, marker, m, fp);
   }
   const json data_files = mc::data_files_json(c.data_files);
-  const json running = {{"study", c.file}, {"fingerprint", fp}, {"data_files", data_files}, {"state", "running"}};
+  const json running = {
+      {"study", c.file}, {"fingerprint", fp}, {"data_files", data_files}, {"state", "running"}};
   write_text_file(marker, running.dump(2) + "\n");
 
   const Step steps[] = {
@@ -97,9 +104,11 @@ int run_study(const StudyConfig& c, const StudyOptions& o, std::ostream& log) {
       {"2-linearize", "linearisation and the analysis interconnection", step_linearize, "ok"},
       {"3-bounds", "IQC bound at the design margin and the sweep over b", step_bounds, nullptr},
       {"4-horizons", "IQC bounds over horizons (envelope)", step_horizons, nullptr},
-      {"5-worst-case", "worst-case wind replayed in the nonlinear simulation", step_worst_case, nullptr},
+      {"5-worst-case", "worst-case wind replayed in the nonlinear simulation", step_worst_case,
+       nullptr},
       {"6-montecarlo", "Monte-Carlo campaign", step_montecarlo, nullptr},
-      {"7-lower-bounds", "lower bounds: the worst-case search beside the bounds", step_lower_bounds, nullptr},
+      {"7-lower-bounds", "lower bounds: the worst-case search beside the bounds", step_lower_bounds,
+       nullptr},
   };
   const std::string of = "/" + std::to_string(std::size(steps)) + "] ";
   json done = json::object();
@@ -112,6 +121,8 @@ int run_study(const StudyConfig& c, const StudyOptions& o, std::ostream& log) {
   x.log = &log;
   int index = 0;
   std::string stopped;
+  const InterruptGuard guard;  // Ctrl-C ends the study between steps (common/interrupt.hpp)
+  std::string interrupted;     // the step during which it came
   for (const Step& s : steps) {
     ++index;
     x.dir = o.out_dir + "/" + s.name;
@@ -128,34 +139,60 @@ int run_study(const StudyConfig& c, const StudyOptions& o, std::ostream& log) {
     fs::create_directories(x.dir);
     const auto t0 = std::chrono::steady_clock::now();
     json result = s.run(c, x);
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double secs = seconds_since(t0);
+    if (interrupt_requested()) {
+      // What the step computed may be cut short: it is not kept (a campaign keeps its journal).
+      interrupted = s.name;
+      break;
+    }
     log << "[" << index << of << s.title << ": " << secs << " s\n";
     done[s.name] = result;
     write_text_file(record, json{{"fingerprint", fp}, {"result", result}}.dump(2) + "\n");
     if (s.required_ok != nullptr && !result.value(s.required_ok, false)) {
-      stopped = std::string(s.name) + " failed: " + result.value("reason", std::string("(no reason)"));
+      stopped =
+          std::string(s.name) + " failed: " + result.value("reason", std::string("(no reason)"));
       log << "study stopped: " << stopped << "\n";
       break;
     }
   }
 
+  if (!interrupted.empty()) {
+    write_text_file(marker, json{{"study", c.file},
+                                 {"fingerprint", fp},
+                                 {"data_files", data_files},
+                                 {"state", "interrupted"},
+                                 {"stopped", "interrupted in " + interrupted},
+                                 {"steps", done}}
+                                    .dump(2) +
+                                "\n");
+    log << "study interrupted in step " << interrupted << "; the steps before it are kept in "
+        << o.out_dir << " (continue with --resume)\n";
+    return kExitInterrupted;
+  }
   const json claims = check_claims(c, done, o.out_dir);
   bool all = stopped.empty();
   for (const json& cl : claims) all = all && cl["holds"].get<bool>();
   write_text_file(o.out_dir + "/claims.json", claims.dump(2) + "\n");
 
-  json m = {{"study", c.file}, {"fingerprint", fp}, {"data_files", data_files},
+  json m = {{"study", c.file},
+            {"fingerprint", fp},
+            {"data_files", data_files},
             {"state", stopped.empty() ? "finished" : "stopped"},
-            {"stopped", stopped}, {"claims_hold", all}, {"steps", done}};
+            {"stopped", stopped},
+            {"claims_hold", all},
+            {"steps", done}};
   write_text_file(marker, m.dump(2) + "\n");  // the figures read the steps' results from it
   std::string figures_note;
   if (o.figures && stopped.empty()) {
     // Debian's interpreter, where python3-matplotlib installs, before any other on the PATH.
     const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    const std::string cmd = python + " \"" HALE_SCRIPTS_DIR "/plot-study.py\" \"" + o.out_dir + "\"";
+    const std::string cmd =
+        python + " \"" HALE_SCRIPTS_DIR "/plot-study.py\" \"" + o.out_dir + "\"";
     log << "figures: " << cmd << "\n";
     if (std::system(cmd.c_str()) != 0) {
-      figures_note = "scripts/plot-study.py failed (it needs Debian's python3-matplotlib: scripts/install-deps.sh)";
+      figures_note =
+          "scripts/plot-study.py failed (it needs Debian's python3-matplotlib: "
+          "scripts/install-deps.sh)";
       all = false;
     }
   }
@@ -165,8 +202,8 @@ int run_study(const StudyConfig& c, const StudyOptions& o, std::ostream& log) {
   write_text_file(marker, m.dump(2) + "\n");
 
   for (const json& cl : claims)
-    log << (cl["holds"].get<bool>() ? "claim holds: " : "CLAIM FAILS: ") << cl["name"].get<std::string>() << " - "
-        << cl["detail"].get<std::string>() << "\n";
+    log << (cl["holds"].get<bool>() ? "claim holds: " : "CLAIM FAILS: ")
+        << cl["name"].get<std::string>() << " - " << cl["detail"].get<std::string>() << "\n";
   if (!figures_note.empty()) log << "error: " << figures_note << "\n";
   log << "report: " << o.out_dir << "/report.md\n";
   return all ? 0 : 1;

@@ -28,14 +28,16 @@ json read_json_file(const std::string& path) {
 double number_at(const StudyDocument& d, const std::string& pointer) {
   const json::json_pointer p(pointer);
   if (!d.study.contains(p) || !d.study.at(p).is_number())
-    throw InputError(d.dir + "/study.json", pointer, "", "a number (the studies must have the same steps)");
+    throw InputError(d.dir + "/study.json", pointer, "",
+                     "a number (the studies must have the same steps)");
   return d.study.at(p).get<double>();
 }
 
 // As number_at; null (not reached within the sweep) reads as +infinity.
 double number_or_infinity(const StudyDocument& d, const std::string& pointer) {
   const json::json_pointer p(pointer);
-  if (d.study.contains(p) && d.study.at(p).is_null()) return std::numeric_limits<double>::infinity();
+  if (d.study.contains(p) && d.study.at(p).is_null())
+    return std::numeric_limits<double>::infinity();
   return number_at(d, pointer);
 }
 
@@ -90,7 +92,8 @@ std::vector<double> keys_of(const StudyDocument& d, const std::string& pointer,
                             const std::string& key) {
   const json::json_pointer p(pointer);
   if (!d.study.contains(p) || !d.study.at(p).is_array())
-    throw InputError(d.dir + "/study.json", pointer, "", "a list (the studies must have the same steps)");
+    throw InputError(d.dir + "/study.json", pointer, "",
+                     "a list (the studies must have the same steps)");
   std::vector<double> keys;
   for (const json& r : d.study.at(p)) keys.push_back(r.at(key).get<double>());
   return keys;
@@ -100,7 +103,12 @@ void compare_list(Comparer& c, const StudyDocument& base, const StudyDocument& r
                   const std::string& pointer, const std::string& key, const std::string& label,
                   const std::string& unit, const StudyTolerances& tol) {
   const auto kb = keys_of(base, pointer, key), kr = keys_of(run, pointer, key);
-  if (kb != kr) {
+  // The same grid point: equal to 1e-12 (relative), as a grid computed as start + k step is
+  // equal only to the rounding of the arithmetic that computed it.
+  const auto same_point = [](double a, double b) {
+    return std::abs(a - b) <= 1e-12 * std::max({std::abs(a), std::abs(b), 1.0});
+  };
+  if (kb.size() != kr.size() || !std::equal(kb.begin(), kb.end(), kr.begin(), same_point)) {
     std::string expected = "the same " + key;
     expected += " values as the baseline " + base.dir + " (the studies are not comparable)";
     throw InputError(run.dir + "/study.json", pointer, "", expected);
@@ -162,8 +170,8 @@ std::vector<StudyComparison> compare_studies(const StudyDocument& base, const St
            tol.bound_relative, Direction::kHigherIsWorse);
   // The covered bound (the derivative factors too), when the baseline has one.
   if (base.study.contains(json::json_pointer(bounds + "/design_covered/bound_m")))
-    c.add_at("covered bound at the design b (m)", bounds + "/design_covered/bound_m", 0.0, tol.bound_relative,
-             Direction::kHigherIsWorse);
+    c.add_at("covered bound at the design b (m)", bounds + "/design_covered/bound_m", 0.0,
+             tol.bound_relative, Direction::kHigherIsWorse);
   c.add_at("largest feasible b", bounds + "/largest_feasible_b", tol.b_absolute, 0.0,
            Direction::kLowerIsWorse);
   // Not reached within the sweep: +infinity, so that reaching it is worse and both not is ok.
@@ -176,8 +184,8 @@ std::vector<StudyComparison> compare_studies(const StudyDocument& base, const St
   const std::string cover = "/steps/4-horizons/cover";
   if (base.study.contains(json::json_pointer(cover + "/records"))) {
     compare_list(c, base, run, cover + "/records", "horizon_s", "T - t0", " s, covered", tol);
-    c.add_at("trajectory term, largest (m)", cover + "/term/max_m", tol.deviation_m, tol.deviation_relative,
-             Direction::kHigherIsWorse);
+    c.add_at("trajectory term, largest (m)", cover + "/term/max_m", tol.deviation_m,
+             tol.deviation_relative, Direction::kHigherIsWorse);
   }
 
   const std::string wc = "/steps/5-worst-case";
@@ -208,8 +216,8 @@ std::vector<StudyComparison> compare_studies(const StudyDocument& base, const St
   c.add_count("Monte-Carlo failed runs", number_at(base, mc + "/failures/count"),
               number_at(run, mc + "/failures/count"));
   if (base.study.contains(json::json_pointer(dev + "/bound/end_beyond/count"))) {
-    c.add_at("Monte-Carlo runs with |dh(t_end)| beyond the bound",
-             dev + "/bound/end_beyond/count", tol.failures, 0.0, Direction::kHigherIsWorse);
+    c.add_at("Monte-Carlo runs with |dh(t_end)| beyond the bound", dev + "/bound/end_beyond/count",
+             tol.failures, 0.0, Direction::kHigherIsWorse);
   }
 
   // A claim that held in the baseline and fails now is a regression whatever the tolerances.

@@ -9,6 +9,7 @@
 
 #include "cli/study/study_steps.hpp"
 #include "common/csv.hpp"
+#include "common/interpolation.hpp"
 
 namespace hale::study {
 namespace {
@@ -18,7 +19,8 @@ using nlohmann::json;
 // with b is within the resolution of the computed values, not a failure of monotonicity.
 constexpr double kMonotoneTolerance = 1e-4;
 
-json claim(const std::string& name, const std::string& statement, bool holds, const std::string& detail) {
+json claim(const std::string& name, const std::string& statement, bool holds,
+           const std::string& detail) {
   return {{"name", name}, {"statement", statement}, {"holds", holds}, {"detail", detail}};
 }
 
@@ -43,8 +45,9 @@ bool step_ok(const json& done, const char* step) { return done.contains(step); }
 std::string unresolved_text(const json& cover) {
   std::string out;
   for (const json& u : cover.value("unresolved_intervals", json::array()))
-    out += (out.empty() ? ": " : "; ") + num(100.0 * u["difference"].get<double>(), 3) + " % between " +
-           num(u["from"], 5) + " and " + num(u["to"], 5) + ", as narrow as the grid may split";
+    out += (out.empty() ? ": " : "; ") + num(100.0 * u["difference"].get<double>(), 3) +
+           " % between " + num(u["from"], 5) + " and " + num(u["to"], 5) +
+           ", as narrow as the grid may split";
   return out.empty() ? " within the grid's limit of points" : out;
 }
 
@@ -77,10 +80,10 @@ double envelope_at(const json& horizons, double t) {
 
 // Linear interpolation of (x, y) at xi, held outside.
 double interpolate(const Eigen::VectorXd& x, const Eigen::VectorXd& y, double xi) {
-  if (xi <= x(0)) return y(0);
-  for (Eigen::Index k = 1; k < x.size(); ++k)
-    if (xi <= x(k)) return y(k - 1) + (y(k) - y(k - 1)) * (xi - x(k - 1)) / (x(k) - x(k - 1));
-  return y(x.size() - 1);
+  if (x.size() == 1) return y(0);
+  const std::span<const double> xs(x.data(), static_cast<std::size_t>(x.size()));
+  const std::span<const double> ys(y.data(), static_cast<std::size_t>(y.size()));
+  return hale::interpolate(ys, locate_clamped(xs, xi));
 }
 
 // Every lower bound against the upper bound that covers the same set: the search about the nominal
@@ -89,8 +92,9 @@ double interpolate(const Eigen::VectorXd& x, const Eigen::VectorXd& y, double xi
 // whether the linear analysis model itself reaches it (its own worst case) or only the nonlinear
 // aircraft does.
 json lower_bounds_claim(const json& done) {
-  const std::string s = "every nonlinear lower bound (a trajectory found by the worst-case search) is at most the "
-                        "IQC bound that covers the same set";
+  const std::string s =
+      "every nonlinear lower bound (a trajectory found by the worst-case search) is at most the "
+      "IQC bound that covers the same set";
   if (!step_ok(done, "7-lower-bounds") || !done["7-lower-bounds"].contains("rows"))
     return claim("lower_below_upper", s, false, "not checked: no worst-case search");
   const json& lb = done["7-lower-bounds"];
@@ -101,34 +105,43 @@ json lower_bounds_claim(const json& done) {
     const double b = r["b"];
     if (r["upper_m"].is_null() || r["nonlinear_lower_m"].is_null()) continue;
     const double up = r["upper_m"], nl = r["nonlinear_lower_m"], lin = r["linear_lower_m"];
-    detail += (detail.empty() ? "" : "; ") + std::string("b = ") + num(b) + ": " + num(nl, 5) + " <= " + num(up, 5) + " m";
+    detail += (detail.empty() ? "" : "; ") + std::string("b = ") + num(b) + ": " + num(nl, 5) +
+              " <= " + num(up, 5) + " m";
     if (nl > up || lin > up * (1.0 + 1e-6)) {
       holds = false;
-      beyond += " At b = " + num(b) + " the search found |dh(T)| = " + num(nl, 5) + " m (" +
-                r["nonlinear_status"].get<std::string>() + ", " + r["nonlinear_kind"].get<std::string>() + ", " +
-                r["nonlinear_delta"].get<std::string>() + "), " + num(100.0 * (nl - up) / up, 3) +
-                " % beyond the IQC bound " + num(up, 5) + " m; the analysis model's own worst case over the Delta family is " +
-                num(lin, 5) + " m, so " +
-                (lin > up ? std::string("the IQC bound does not cover even its own linear model (an engine failure)")
-                          : "the nonlinear aircraft goes " + num(100.0 * (nl - lin) / lin, 3) +
-                                " % beyond what its linear analysis model reaches: the LTV model (reduced, about the nominal "
-                                "trajectory, with the continuous law) does not cover it there") +
-                ".";
+      beyond +=
+          " At b = " + num(b) + " the search found |dh(T)| = " + num(nl, 5) + " m (" +
+          r["nonlinear_status"].get<std::string>() + ", " + r["nonlinear_kind"].get<std::string>() +
+          ", " + r["nonlinear_delta"].get<std::string>() + "), " + num(100.0 * (nl - up) / up, 3) +
+          " % beyond the IQC bound " + num(up, 5) +
+          " m; the analysis model's own worst case over the Delta family is " + num(lin, 5) +
+          " m, so " +
+          (lin > up
+               ? std::string(
+                     "the IQC bound does not cover even its own linear model (an engine failure)")
+               : "the nonlinear aircraft goes " + num(100.0 * (nl - lin) / lin, 3) +
+                     " % beyond what its linear analysis model reaches: the LTV model (reduced, "
+                     "about the nominal "
+                     "trajectory, with the continuous law) does not cover it there") +
+          ".";
     }
   }
   for (const auto& [name, v] : lb.value("varied", json::object()).items()) {
     if (v["covered_envelope_at_end_m"].is_null() || !v.value("covered", false)) continue;
     const double up = v["covered_envelope_at_end_m"], nl = v["lower_m"];
     std::string varied;
-    for (const json& q : v["parameters"]) varied += (varied.empty() ? "" : ", ") + q["key"].get<std::string>();
-    detail += "; with " + varied + " varied: " + num(nl, 5) + " <= " + num(up, 5) + " m (the covering envelope at T)";
+    for (const json& q : v["parameters"])
+      varied += (varied.empty() ? "" : ", ") + q["key"].get<std::string>();
+    detail += "; with " + varied + " varied: " + num(nl, 5) + " <= " + num(up, 5) +
+              " m (the covering envelope at T)";
     if (nl > up) {
       holds = false;
       beyond += " With " + varied + " varied the search found |dh(T)| = " + num(nl, 5) +
                 " m beyond the covering envelope " + num(up, 5) + " m at T.";
     }
   }
-  return claim("lower_below_upper", s, holds, holds ? detail : "FINDING:" + beyond + " (" + detail + ")");
+  return claim("lower_below_upper", s, holds,
+               holds ? detail : "FINDING:" + beyond + " (" + detail + ")");
 }
 
 }  // namespace
@@ -136,46 +149,53 @@ json lower_bounds_claim(const json& done) {
 json check_claims(const StudyConfig& c, const json& done, const std::string& study_dir) {
   json claims = json::array();
   const bool have_mc = step_ok(done, "6-montecarlo") && done["6-montecarlo"]["ok"].get<bool>();
-  const json design = step_ok(done, "3-bounds") ? done["3-bounds"].value("design_covered", json()) : json();
+  const json design =
+      step_ok(done, "3-bounds") ? done["3-bounds"].value("design_covered", json()) : json();
   const bool have_bound = design.is_object() && design["feasible"].get<bool>();
 
   // 1. Every Monte-Carlo |dh(t_end)| is at most the covered bound at the design margin.
   {
-    const std::string s = "every Monte-Carlo |dh(t_end)| is at most the covered IQC bound at b = " + num(c.design_bound) +
-                          " (the disk and the campaign's derivative factors)";
+    const std::string s = "every Monte-Carlo |dh(t_end)| is at most the covered IQC bound at b = " +
+                          num(c.design_bound) + " (the disk and the campaign's derivative factors)";
     if (!have_mc || !have_bound) {
-      claims.push_back(claim("mc_within_bound", s, false, "not checked: the campaign or the bound is missing"));
+      claims.push_back(
+          claim("mc_within_bound", s, false, "not checked: the campaign or the bound is missing"));
     } else {
       const json& sum = done["6-montecarlo"]["summary"];
       const json& end = sum["deviation"]["end"];
-      const double worst = std::max(std::abs(end["min"].get<double>()), std::abs(end["max"].get<double>()));
+      const double worst =
+          std::max(std::abs(end["min"].get<double>()), std::abs(end["max"].get<double>()));
       const double bound = design["bound_m"];
       const long failed = sum["runs"].get<long>() - sum["ok"].get<long>();
       const bool holds = worst <= bound && failed == 0;
       claims.push_back(claim("mc_within_bound", s, holds,
-                             "largest |dh(t_end)| " + num(worst) + " m against " + num(bound) + " m; " +
-                                 std::to_string(failed) + " runs failed"));
+                             "largest |dh(t_end)| " + num(worst) + " m against " + num(bound) +
+                                 " m; " + std::to_string(failed) + " runs failed"));
     }
   }
   // 2. Every Monte-Carlo dh(t) lies inside the envelope (with the trajectory cover if the study
   // has one: the largest bound about the trajectories plus the trajectory term).
   {
-    const std::string s = "every Monte-Carlo dh(t) lies inside the envelope of the bounds over horizons";
+    const std::string s =
+        "every Monte-Carlo dh(t) lies inside the envelope of the bounds over horizons";
     const json hz = step_ok(done, "4-horizons") ? done["4-horizons"] : json();
     const json cover = hz.is_object() ? hz.value("cover", json()) : json();
     const bool covered = cover.is_object() && cover.value("dispersed", false);
     if (!have_mc || !hz.is_object()) {
-      claims.push_back(claim("mc_within_envelope", s, false, "not checked: the campaign or the horizons are missing"));
-    } else if (covered && !cover["ok"].get<bool>()) {
       claims.push_back(claim("mc_within_envelope", s, false,
-                             "not checked: the trajectory cover failed (" + cover["reason"].get<std::string>() + ")"));
+                             "not checked: the campaign or the horizons are missing"));
+    } else if (covered && !cover["ok"].get<bool>()) {
+      claims.push_back(claim(
+          "mc_within_envelope", s, false,
+          "not checked: the trajectory cover failed (" + cover["reason"].get<std::string>() + ")"));
     } else {
       const CsvTable env = read_csv(study_dir + "/6-montecarlo/envelope.csv");
       const Eigen::VectorXd t = env.col("time_s", "envelope.csv");
       const Eigen::VectorXd lo = env.col("dev_altitude_m_min", "envelope.csv");
       const Eigen::VectorXd hi = env.col("dev_altitude_m_max", "envelope.csv");
       const double release = hz["release_s"];
-      const json cover_hz = covered ? json{{"release_s", release}, {"records", cover["records"]}} : json();
+      const json cover_hz =
+          covered ? json{{"release_s", release}, {"records", cover["records"]}} : json();
       Eigen::VectorXd term_t, term;
       if (covered) {
         const CsvTable tt = read_csv(study_dir + "/4-horizons/trajectory_term.csv");
@@ -207,11 +227,13 @@ json check_claims(const StudyConfig& c, const json& done, const std::string& stu
         }
         if (dev > e) holds = false;
       }
-      std::string detail = "largest |dh(t)| / envelope(t) = " + num(worst_ratio) + " at t = " + num(worst_t) +
-                           " s (|dh| " + num(worst_dev) + " m, envelope " + num(envelope(worst_t)) + " m)";
+      std::string detail = "largest |dh(t)| / envelope(t) = " + num(worst_ratio) +
+                           " at t = " + num(worst_t) + " s (|dh| " + num(worst_dev) +
+                           " m, envelope " + num(envelope(worst_t)) + " m)";
       if (covered) {
-        detail += "; the envelope covers " + cover["key"].get<std::string>() + " in [" + num(cover["low"]) + ", " +
-                  num(cover["high"]) + "]; the nominal envelope alone: largest ratio " + num(nominal_ratio) +
+        detail += "; the envelope covers " + cover["key"].get<std::string>() + " in [" +
+                  num(cover["low"]) + ", " + num(cover["high"]) +
+                  "]; the nominal envelope alone: largest ratio " + num(nominal_ratio) +
                   " at t = " + num(nominal_t) + " s";
       }
       claims.push_back(claim("mc_within_envelope", s, holds, detail));
@@ -219,8 +241,9 @@ json check_claims(const StudyConfig& c, const json& done, const std::string& stu
   }
   // 3. The worst-case replay is within the tolerance of the linear bound at a small b.
   {
-    const std::string s = "the worst-case wind replayed in the nonlinear simulation gives |dh(T)| within " +
-                          num(100.0 * c.replay_tolerance) + " % of the linear bound at b = " + num(c.replay_bound);
+    const std::string s =
+        "the worst-case wind replayed in the nonlinear simulation gives |dh(T)| within " +
+        num(100.0 * c.replay_tolerance) + " % of the linear bound at b = " + num(c.replay_bound);
     if (!step_ok(done, "5-worst-case") || !done["5-worst-case"]["feasible"].get<bool>()) {
       claims.push_back(claim("replay_close_to_bound", s, false, "not checked: no worst-case wind"));
     } else {
@@ -240,18 +263,21 @@ json check_claims(const StudyConfig& c, const json& done, const std::string& stu
       claims.push_back(claim("bound_monotone_in_b", s, false, "not checked: no sweep"));
     } else {
       bool holds = true;
-      std::string detail = "non-decreasing over every feasible b computed (the sweep and the design b)";
+      std::string detail =
+          "non-decreasing over every feasible b computed (the sweep and the design b)";
       double prev = -1.0;
       double prev_b = 0.0;
       json points = done["3-bounds"]["sweep"];
       points.push_back(done["3-bounds"]["design"]);
-      std::stable_sort(points.begin(), points.end(), [](const json& a, const json& b) { return a["b"] < b["b"]; });
+      std::stable_sort(points.begin(), points.end(),
+                       [](const json& a, const json& b) { return a["b"] < b["b"]; });
       for (const json& r : points) {
         if (!r["feasible"].get<bool>()) continue;
         const double v = r["bound_m"];
         if (prev >= 0.0 && v < prev * (1.0 - kMonotoneTolerance)) {
           holds = false;
-          detail = "bound " + num(v, 6) + " m at b = " + num(r["b"]) + " below " + num(prev, 6) + " m at b = " + num(prev_b);
+          detail = "bound " + num(v, 6) + " m at b = " + num(r["b"]) + " below " + num(prev, 6) +
+                   " m at b = " + num(prev_b);
         }
         prev = std::max(prev, v);
         prev_b = r["b"];
@@ -264,46 +290,56 @@ json check_claims(const StudyConfig& c, const json& done, const std::string& stu
   return claims;
 }
 
-void write_report(const StudyConfig& c, const json& done, const json& claims, const std::string& study_dir) {
+void write_report(const StudyConfig& c, const json& done, const json& claims,
+                  const std::string& study_dir) {
   std::ostringstream r;
   const json& p = c.paper;
-  const auto paper = [&](const char* key) { return p.contains(key) ? num(p[key]) : std::string("-"); };
+  const auto paper = [&](const char* key) {
+    return p.contains(key) ? num(p[key]) : std::string("-");
+  };
   r << "# Takeoff study: " << c.name << "\n\n";
   bool all = true;
   for (const json& cl : claims) all = all && cl["holds"].get<bool>();
   r << (all ? "**All claims hold.**" : "**A CLAIM FAILS** (see Claims).") << "\n\n";
-  r << "Study file `" << c.file << "`, scenario `" << c.scenario_file << "`, campaign `" << c.campaign_file << "`.\n\n";
+  r << "Study file `" << c.file << "`, scenario `" << c.scenario_file << "`, campaign `"
+    << c.campaign_file << "`.\n\n";
   if (!c.model_overrides.empty()) {
     r << "Model overrides in every step:";
     for (const auto& o : c.model_overrides) r << " `" << o.path << "=" << o.value << "`";
     r << ".\n\n";
   }
 
-  r << "## Results beside the reference paper\n\n| quantity | paper | this study |\n|---|---|---|\n";
+  r << "## Results beside the reference paper\n\n| quantity | paper | this study "
+       "|\n|---|---|---|\n";
   const json nominal = done.value("1-nominal", json::object());
   const json bounds = done.value("3-bounds", json::object());
   const json worst = done.value("5-worst-case", json::object());
   const json mc = done.value("6-montecarlo", json::object());
-  r << "| nominal altitude at the end [m] | about 7 | " << num(nominal.value("final_altitude_m", json())) << " |\n";
+  r << "| nominal altitude at the end [m] | about 7 | "
+    << num(nominal.value("final_altitude_m", json())) << " |\n";
   r << "| design bound b | " << paper("design_bound") << " | " << num(c.design_bound) << " ("
-    << num(disk_gain_margin_db(c.design_bound), 3) << " dB, " << num(disk_phase_margin_deg(c.design_bound), 3) << " deg) |\n";
+    << num(disk_gain_margin_db(c.design_bound), 3) << " dB, "
+    << num(disk_phase_margin_deg(c.design_bound), 3) << " deg) |\n";
   if (bounds.contains("design")) {
-    r << "| bound at the design b, the paper's set (wind and disk) [m] | " << paper("design_bound_m") << " | "
-      << num(bounds["design"]["bound_m"]) << " |\n";
+    r << "| bound at the design b, the paper's set (wind and disk) [m] | "
+      << paper("design_bound_m") << " | " << num(bounds["design"]["bound_m"]) << " |\n";
   }
   if (bounds.contains("design_covered")) {
     const json& cov = bounds["design_covered"];
     const json& disk = bounds["design"];
     std::string diff;
     if (cov["feasible"].get<bool>() && disk["feasible"].get<bool>())
-      diff = " (" + num(100.0 * (cov["bound_m"].get<double>() / disk["bound_m"].get<double>() - 1.0), 3) + " % above)";
-    r << "| bound at the design b, covered (wind, disk and the derivative factors) [m] | - | " << num(cov["bound_m"]) << diff
-      << " |\n";
+      diff = " (" +
+             num(100.0 * (cov["bound_m"].get<double>() / disk["bound_m"].get<double>() - 1.0), 3) +
+             " % above)";
+    r << "| bound at the design b, covered (wind, disk and the derivative factors) [m] | - | "
+      << num(cov["bound_m"]) << diff << " |\n";
   }
   if (bounds.contains("paper_wind_scaling")) {
     const json& pw = bounds["paper_wind_scaling"];
-    r << "| bound with the paper's wind scaling (norm " << num(pw["norm"]) << ") [m] | " << paper("design_bound_m") << " | "
-      << num(pw["bound_m"]) << " (covered " << num(pw["covered_bound_m"]) << ") |\n";
+    r << "| bound with the paper's wind scaling (norm " << num(pw["norm"]) << ") [m] | "
+      << paper("design_bound_m") << " | " << num(pw["bound_m"]) << " (covered "
+      << num(pw["covered_bound_m"]) << ") |\n";
   }
   const bool edge_found = !bounds.value("first_infeasible_b", json()).is_null();
   r << "| largest feasible b | " << paper("largest_feasible_bound") << " | "
@@ -314,55 +350,78 @@ void write_report(const StudyConfig& c, const json& done, const json& claims, co
                   num(bounds["largest_feasible_phase_margin_deg"], 3) + " deg)"
             : std::string())
     << " |\n";
-  r << "| first b whose bound reaches the ground | " << paper("impact_bound") << " (" << (p.contains("impact_margins") ? num(p["impact_margins"]) : "-")
-    << ") | "
+  r << "| first b whose bound reaches the ground | " << paper("impact_bound") << " ("
+    << (p.contains("impact_margins") ? num(p["impact_margins"]) : "-") << ") | "
     << (bounds.value("impact_b", json()).is_null() && bounds.contains("sweep")
             ? "none up to b = " + num(bounds["sweep"].back()["b"])
             : num(bounds.value("impact_b", json())))
     << (bounds.contains("impact_gain_margin_db")
-            ? " (" + num(bounds["impact_gain_margin_db"], 3) + " dB, " + num(bounds["impact_phase_margin_deg"], 3) + " deg" +
-                  (bounds.value("impact_by_infeasibility", false) ? "; no feasible bound beyond it" : "") + ")"
+            ? " (" + num(bounds["impact_gain_margin_db"], 3) + " dB, " +
+                  num(bounds["impact_phase_margin_deg"], 3) + " deg" +
+                  (bounds.value("impact_by_infeasibility", false) ? "; no feasible bound beyond it"
+                                                                  : "") +
+                  ")"
             : std::string())
     << " |\n";
-  r << "| clearance at the end (altitude - ground clearance) [m] | - | " << num(bounds.value("clearance_m", json())) << " |\n";
+  r << "| clearance at the end (altitude - ground clearance) [m] | - | "
+    << num(bounds.value("clearance_m", json())) << " |\n";
   if (worst.contains("bound_m")) {
-    r << "| bound at b = " << num(c.replay_bound) << " [m] | " << paper("small_bound_m") << " | " << num(worst["bound_m"]) << " |\n";
+    r << "| bound at b = " << num(c.replay_bound) << " [m] | " << paper("small_bound_m") << " | "
+      << num(worst["bound_m"]) << " |\n";
     if (worst.contains("down")) {
-      r << "| worst-case wind replayed, dh(T) [m] | " << (p.contains("replay_deviation_m") ? "-" + num(p["replay_deviation_m"]) : "-")
-        << " | " << num(worst["down"]["deviation_m"]) << " (opposite sign: " << num(worst["replays"][0]["deviation_m"].get<double>() == worst["down"]["deviation_m"].get<double>() ? worst["replays"][1]["deviation_m"] : worst["replays"][0]["deviation_m"]) << ") |\n";
+      r << "| worst-case wind replayed, dh(T) [m] | "
+        << (p.contains("replay_deviation_m") ? "-" + num(p["replay_deviation_m"]) : "-") << " | "
+        << num(worst["down"]["deviation_m"]) << " (opposite sign: "
+        << num(worst["replays"][0]["deviation_m"].get<double>() ==
+                       worst["down"]["deviation_m"].get<double>()
+                   ? worst["replays"][1]["deviation_m"]
+                   : worst["replays"][0]["deviation_m"])
+        << ") |\n";
     }
   }
   if (mc.contains("summary")) {
     const json& end = mc["summary"]["deviation"]["end"];
-    r << "| Monte-Carlo runs (ok) | 1000 | " << mc["summary"]["runs"] << " (" << mc["summary"]["ok"] << ") |\n";
-    r << "| Monte-Carlo dh(t_end) min / median / max [m] | - | " << num(end["min"]) << " / " << num(end["quantiles"]["0.5"])
-      << " / " << num(end["max"]) << " |\n";
+    r << "| Monte-Carlo runs (ok) | 1000 | " << mc["summary"]["runs"] << " (" << mc["summary"]["ok"]
+      << ") |\n";
+    r << "| Monte-Carlo dh(t_end) min / median / max [m] | - | " << num(end["min"]) << " / "
+      << num(end["quantiles"]["0.5"]) << " / " << num(end["max"]) << " |\n";
   }
   r << "| runtime: one bound | " << paper("bound_runtime") << " | "
     << (bounds.contains("design") ? num(bounds["design"]["seconds"], 3) + " s" : "-") << " |\n";
-  r << "| runtime: sweep over b | " << paper("sweep_runtime") << " | " << (bounds.contains("seconds") ? num(bounds["seconds"], 3) + " s" : "-") << " |\n";
-  r << "| runtime: Monte-Carlo | " << paper("monte_carlo_runtime") << " | " << (mc.contains("seconds") ? num(mc["seconds"], 3) + " s" : "-") << " |\n";
+  r << "| runtime: sweep over b | " << paper("sweep_runtime") << " | "
+    << (bounds.contains("seconds") ? num(bounds["seconds"], 3) + " s" : "-") << " |\n";
+  r << "| runtime: Monte-Carlo | " << paper("monte_carlo_runtime") << " | "
+    << (mc.contains("seconds") ? num(mc["seconds"], 3) + " s" : "-") << " |\n";
   double total = 0.0;
   for (const auto& [k, v] : done.items()) total += v.value("seconds", 0.0);
-  r << "| runtime: whole chain | " << paper("chain_runtime") << " | " << num(total, 3) << " s |\n\n";
+  r << "| runtime: whole chain | " << paper("chain_runtime") << " | " << num(total, 3)
+    << " s |\n\n";
 
   if (bounds.contains("design_covered")) {
     std::string factors;
-    for (const json& k : bounds["covered_parameters"]) factors += (factors.empty() ? "" : ", ") + std::string("`") + k.get<std::string>() + "`";
-    r << "What each bound covers: the paper's bound, every wind of L2 norm up to the campaign's most energetic gust "
-         "and every LTI disk perturbation Delta at the elevator with ||Delta|| <= b, about the nominal trajectory with "
-         "the nominal aerodynamic derivatives; the covered bound, the same and every constant factor of the campaign's "
+    for (const json& k : bounds["covered_parameters"])
+      factors += (factors.empty() ? "" : ", ") + std::string("`") + k.get<std::string>() + "`";
+    r << "What each bound covers: the paper's bound, every wind of L2 norm up to the campaign's "
+         "most energetic gust "
+         "and every LTI disk perturbation Delta at the elevator with ||Delta|| <= b, about the "
+         "nominal trajectory with "
+         "the nominal aerodynamic derivatives; the covered bound, the same and every constant "
+         "factor of the campaign's "
          "range on "
       << (factors.empty() ? std::string("(no derivative factor is dispersed)") : factors)
-      << " (static real blocks), so it holds for every Monte-Carlo run's derivatives. The bound with the paper's wind "
-         "scaling is gamma times the Eq. 17 energy used as the wind's norm, as the paper scales its input "
-         "(docs/study.md). The envelope's bounds are the paper's set about every trajectory of its grid; the derivative "
+      << " (static real blocks), so it holds for every Monte-Carlo run's derivatives. The bound "
+         "with the paper's wind "
+         "scaling is gamma times the Eq. 17 energy used as the wind's norm, as the paper scales "
+         "its input "
+         "(docs/study.md). The envelope's bounds are the paper's set about every trajectory of its "
+         "grid; the derivative "
          "factors enter it only through the trajectory term.\n\n";
   }
   r << "## Claims\n\n| claim | holds | detail |\n|---|---|---|\n";
   for (const json& cl : claims) {
-    r << "| " << cell(cl["statement"].get<std::string>()) << " | " << (cl["holds"].get<bool>() ? "yes" : "**NO**")
-      << " | " << cell(cl["detail"].get<std::string>()) << " |\n";
+    r << "| " << cell(cl["statement"].get<std::string>()) << " | "
+      << (cl["holds"].get<bool>() ? "yes" : "**NO**") << " | "
+      << cell(cl["detail"].get<std::string>()) << " |\n";
   }
 
   r << "\n## Steps\n\n| step | seconds | outputs |\n|---|---|---|\n";
@@ -370,35 +429,50 @@ void write_report(const StudyConfig& c, const json& done, const json& claims, co
       {"1-nominal", "timeseries.csv, summary.json"},
       {"2-linearize", "plant.mat, analysis.mat, problem.yaml, summary.json"},
       {"3-bounds", "sweep.csv, step.json"},
-      {"4-horizons", "horizons.csv, horizons_cover.csv, trajectory_term.csv, trajectory_<value>/, step.json"},
+      {"4-horizons",
+       "horizons.csv, horizons_cover.csv, trajectory_term.csv, trajectory_<value>/, step.json"},
       {"5-worst-case", "wind_plus.csv, wind_minus.csv, replay_plus/, replay_minus/"},
       {"6-montecarlo", "records.csv, records.jsonl, cdf.csv, envelope.csv, summary.json"},
-      {"7-lower-bounds", "lower_bounds.csv, worst-design/, worst-covered_dispersion/, worst-all_parameters/"}};
+      {"7-lower-bounds",
+       "lower_bounds.csv, worst-design/, worst-covered_dispersion/, worst-all_parameters/"}};
   for (const auto& [name, outputs] : steps) {
-    r << "| " << name << " | " << (done.contains(name) ? num(done[name].value("seconds", 0.0), 3) : "not run") << " | "
+    r << "| " << name << " | "
+      << (done.contains(name) ? num(done[name].value("seconds", 0.0), 3) : "not run") << " | "
       << outputs << " |\n";
   }
 
   if (done.contains("4-horizons")) {
-    r << "\n## Covered bounds over horizons (b = " << num(done["4-horizons"]["b"]) << ")\n\n| T after release [s] | bound [m] |\n|---|---|\n";
-    for (const json& h : done["4-horizons"]["records"]) r << "| " << num(h["horizon_s"]) << " | " << num(h["bound_m"]) << " |\n";
+    r << "\n## Covered bounds over horizons (b = " << num(done["4-horizons"]["b"])
+      << ")\n\n| T after release [s] | bound [m] |\n|---|---|\n";
+    for (const json& h : done["4-horizons"]["records"])
+      r << "| " << num(h["horizon_s"]) << " | " << num(h["bound_m"]) << " |\n";
     const json cover = done["4-horizons"].value("cover", json());
     if (cover.is_object() && cover.value("dispersed", false) && cover.value("ok", false)) {
       const std::string key = cover["key"];
       std::string grid;
       for (const json& v : cover["grid"]) grid += (grid.empty() ? "" : ", ") + num(v, 5);
-      r << "\nThe envelope covering the campaign's `" << key << "` in [" << num(cover["low"]) << ", "
-        << num(cover["high"]) << "]: the largest bound (the paper's set) about the trajectories of the grid " << key << " = " << grid
-        << ", plus the largest nonlinear trajectory difference over that range and the corners of the derivative "
+      r << "\nThe envelope covering the campaign's `" << key << "` in [" << num(cover["low"])
+        << ", " << num(cover["high"])
+        << "]: the largest bound (the paper's set) about the trajectories of the grid " << key
+        << " = " << grid
+        << ", plus the largest nonlinear trajectory difference over that range and the corners of "
+           "the derivative "
            "factors' box ("
-        << num(cover["term"]["max_m"]) << " m at most, " << num(cover["term"]["max_nominal_factors_m"])
-        << " m with the nominal factors; `4-horizons/trajectory_term.csv`). The grid was refined until the bounds "
+        << num(cover["term"]["max_m"]) << " m at most, "
+        << num(cover["term"]["max_nominal_factors_m"])
+        << " m with the nominal factors; `4-horizons/trajectory_term.csv`). The grid was refined "
+           "until the bounds "
            "about neighbouring trajectories differ by less than "
-        << num(100.0 * cover["tolerance"].get<double>(), 3) << " % at every horizon; the largest difference is "
+        << num(100.0 * cover["tolerance"].get<double>(), 3)
+        << " % at every horizon; the largest difference is "
         << num(100.0 * cover["largest_neighbour_difference"].get<double>(), 3) << " %"
-        << (cover["tolerance_met"].get<bool>() ? "" : " (**the tolerance was not met**" + unresolved_text(cover) + ")")
-        << ". At the grid values the cover is a guarantee (of the linear analysis); between them it rests on that "
-           "tolerance: the bound of a trajectory between two grid values is taken to lie within it of theirs.\n\n"
+        << (cover["tolerance_met"].get<bool>()
+                ? ""
+                : " (**the tolerance was not met**" + unresolved_text(cover) + ")")
+        << ". At the grid values the cover is a guarantee (of the linear analysis); between them "
+           "it rests on that "
+           "tolerance: the bound of a trajectory between two grid values is taken to lie within it "
+           "of theirs.\n\n"
         << "| T after release [s] |";
       for (const json& t : cover["trajectories"]) r << " " << num(t["value"], 5) << " [m] |";
       r << " largest [m] |\n|---|";
@@ -412,60 +486,82 @@ void write_report(const StudyConfig& c, const json& done, const json& claims, co
     }
   }
   if (bounds.contains("sweep")) {
-    r << "\n## Sweep over b (Fig. 7)\n\n| b | gain / phase margin | feasible | bound [m] | seconds |\n|---|---|---|---|---|\n";
+    r << "\n## Sweep over b (Fig. 7)\n\n| b | gain / phase margin | feasible | bound [m] | seconds "
+         "|\n|---|---|---|---|---|\n";
     for (const json& s : bounds["sweep"]) {
-      r << "| " << num(s["b"]) << " | " << num(s["gain_margin_db"], 3) << " dB / " << num(s["phase_margin_deg"], 3) << " deg | "
-        << (s["feasible"].get<bool>() ? "yes" : "no") << " | " << num(s["bound_m"]) << " | " << num(s["seconds"], 3) << " |\n";
+      r << "| " << num(s["b"]) << " | " << num(s["gain_margin_db"], 3) << " dB / "
+        << num(s["phase_margin_deg"], 3) << " deg | " << (s["feasible"].get<bool>() ? "yes" : "no")
+        << " | " << num(s["bound_m"]) << " | " << num(s["seconds"], 3) << " |\n";
     }
   }
   if (done.contains("7-lower-bounds") && done["7-lower-bounds"].contains("rows")) {
     const json& lb = done["7-lower-bounds"];
     r << "\n## Lower and upper bounds (the worst-case search)\n\n"
-         "|dh(T)| of a real trajectory (nonlinear lower bound), of the analysis model's worst case over the Delta "
-         "family (linear lower bound), the IQC upper bound and the Monte-Carlo worst, about the nominal trajectory; "
+         "|dh(T)| of a real trajectory (nonlinear lower bound), of the analysis model's worst case "
+         "over the Delta "
+         "family (linear lower bound), the IQC upper bound and the Monte-Carlo worst, about the "
+         "nominal trajectory; "
          "gap = (upper - lower) / upper with the larger lower bound (docs/worstcase.md).\n\n"
-         "| b | IQC upper [m] | linear lower [m] | nonlinear lower [m] | Monte-Carlo worst [m] | gap | worst found |\n"
+         "| b | IQC upper [m] | linear lower [m] | nonlinear lower [m] | Monte-Carlo worst [m] | "
+         "gap | worst found |\n"
          "|---|---|---|---|---|---|---|\n";
     for (const json& row : lb["rows"]) {
-      r << "| " << num(row["b"]) << " | " << num(row["upper_m"], 5) << " | " << num(row["linear_lower_m"], 5) << " | "
-        << num(row["nonlinear_lower_m"], 5) << " | " << num(row["mc_worst_m"], 4) << " | "
-        << (row["gap"].is_null() ? std::string("-") : num(100.0 * row["gap"].get<double>(), 3) + " %") << " | "
-        << cell(row["nonlinear_kind"].get<std::string>() + ", " + row["nonlinear_delta"].get<std::string>()) << " |\n";
+      r << "| " << num(row["b"]) << " | " << num(row["upper_m"], 5) << " | "
+        << num(row["linear_lower_m"], 5) << " | " << num(row["nonlinear_lower_m"], 5) << " | "
+        << num(row["mc_worst_m"], 4) << " | "
+        << (row["gap"].is_null() ? std::string("-")
+                                 : num(100.0 * row["gap"].get<double>(), 3) + " %")
+        << " | "
+        << cell(row["nonlinear_kind"].get<std::string>() + ", " +
+                row["nonlinear_delta"].get<std::string>())
+        << " |\n";
     }
     if (lb.contains("varied")) {
-      r << "\nAt the design b with the campaign's parameters varied as well (started from the worst above):\n\n"
-           "| search | parameters (worst) | nonlinear lower [m] | covered by |\n|---|---|---|---|\n";
+      r << "\nAt the design b with the campaign's parameters varied as well (started from the "
+           "worst above):\n\n"
+           "| search | parameters (worst) | nonlinear lower [m] | covered by "
+           "|\n|---|---|---|---|\n";
       for (const auto& [name, v] : lb["varied"].items()) {
         std::string params;
         for (const json& q : v["parameters"])
-          params += (params.empty() ? "" : ", ") + q["key"].get<std::string>() + " = " + num(q["worst"], 5) + " in [" +
-                    num(q["low"]) + ", " + num(q["high"]) + "]";
+          params += (params.empty() ? "" : ", ") + q["key"].get<std::string>() + " = " +
+                    num(q["worst"], 5) + " in [" + num(q["low"]) + ", " + num(q["high"]) + "]";
         r << "| " << name << " | " << cell(params) << " | " << num(v["lower_m"], 5) << " | "
-          << (v.value("covered", false) ? "the covering envelope at T, " + num(v["covered_envelope_at_end_m"], 5) + " m"
-                                        : std::string("no bound yet (the covered bound is about the nominal trajectory, the envelope's bounds are the disk's)"))
+          << (v.value("covered", false)
+                  ? "the covering envelope at T, " + num(v["covered_envelope_at_end_m"], 5) + " m"
+                  : std::string("no bound yet (the covered bound is about the nominal trajectory, "
+                                "the envelope's bounds are the disk's)"))
           << " |\n";
       }
     }
     r << "\nReplay the design b's worst: `" << lb["design_replay"].get<std::string>() << "`.\n";
   }
-  r << "\n## Figures\n\n![Fig. 7](figures/fig7_bound_vs_b.png)\n![Fig. 8](figures/fig8_worst_case_replay.png)\n"
+  r << "\n## Figures\n\n![Fig. 7](figures/fig7_bound_vs_b.png)\n![Fig. "
+       "8](figures/fig8_worst_case_replay.png)\n"
        "![Fig. 9a](figures/fig9a_cdf.png)\n![Fig. 9b](figures/fig9b_envelope.png)\n";
-  r << "\n## Settings and versions\n\n- linearisation: order " << c.order << ", grid " << c.grid_s << " s\n"
-    << "- IQC: design b " << c.design_bound << ", sweep from " << c.sweep.start << " in steps of " << c.sweep.step
-    << " to " << c.sweep.stop << " (edge to " << c.sweep.resolution << "), horizons b " << c.horizon_bound
-    << ", replay b " << c.replay_bound << "\n"
+  r << "\n## Settings and versions\n\n- linearisation: order " << c.order << ", grid " << c.grid_s
+    << " s\n"
+    << "- IQC: design b " << c.design_bound << ", sweep from " << c.sweep.start << " in steps of "
+    << c.sweep.step << " to " << c.sweep.stop << " (edge to " << c.sweep.resolution
+    << "), horizons b " << c.horizon_bound << ", replay b " << c.replay_bound << "\n"
     << "- envelope cover: "
-    << (c.trajectory_cover.empty() ? std::string("none (the nominal envelope alone)")
-                                   : c.trajectory_cover + ", " + std::to_string(c.trajectory_samples) +
-                                         " values across its range for the trajectory term, grid tolerance " +
-                                         num(100.0 * c.trajectory_tolerance, 3) + " % (at most " +
-                                         std::to_string(c.trajectory_grid_points) + " trajectories)")
-    << "\n- covered bound: " << (c.parameter_cover ? "the campaign's derivative factors as static real blocks" : "off (the disk only)")
+    << (c.trajectory_cover.empty()
+            ? std::string("none (the nominal envelope alone)")
+            : c.trajectory_cover + ", " + std::to_string(c.trajectory_samples) +
+                  " values across its range for the trajectory term, grid tolerance " +
+                  num(100.0 * c.trajectory_tolerance, 3) + " % (at most " +
+                  std::to_string(c.trajectory_grid_points) + " trajectories)")
+    << "\n- covered bound: "
+    << (c.parameter_cover ? "the campaign's derivative factors as static real blocks"
+                          : "off (the disk only)")
     << "\n"
-    << "- Monte-Carlo: " << num(mc.value("summary", json::object()).value("runs", json())) << " runs, master seed "
-    << mc.value("summary", json::object()).value("master_seed", json()).dump() << ", campaign `" << c.campaign_file << "`\n"
-    << "- hale " << HALE_VERSION << ", Eigen " << EIGEN_WORLD_VERSION << "." << EIGEN_MAJOR_VERSION << "."
-    << EIGEN_MINOR_VERSION << ", SUNDIALS " << SUNDIALS_VERSION << ", compiler " << __VERSION__ << "\n";
+    << "- Monte-Carlo: " << num(mc.value("summary", json::object()).value("runs", json()))
+    << " runs, master seed "
+    << mc.value("summary", json::object()).value("master_seed", json()).dump() << ", campaign `"
+    << c.campaign_file << "`\n"
+    << "- hale " << HALE_VERSION << ", Eigen " << EIGEN_WORLD_VERSION << "." << EIGEN_MAJOR_VERSION
+    << "." << EIGEN_MINOR_VERSION << ", SUNDIALS " << SUNDIALS_VERSION << ", compiler "
+    << __VERSION__ << "\n";
   write_text_file(study_dir + "/report.md", r.str());
 }
 

@@ -2,24 +2,24 @@
 #include "cli/study/study_steps.hpp"
 
 #include <algorithm>
-#include <atomic>
-#include <exception>
-#include <mutex>
-#include <thread>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <numbers>
 #include <sstream>
+#include <thread>
 
 #include "cli/search_space.hpp"
 #include "cli/takeoff_binding.hpp"
 #include "common/csv.hpp"
 #include "common/error.hpp"
 #include "common/threads.hpp"
+#include "common/timing.hpp"
 #include "iqc/analysis.hpp"
 #include "iqc/problem_file.hpp"
 #include "linearize/takeoff_analysis.hpp"
@@ -36,12 +36,9 @@ namespace {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 // The nominal takeoff of the study: the scenario without wind and without sensor noise.
-const Overrides kNominal = {{"scenario.wind.enabled", "false"}, {"scenario.sensors.noise", "false"}};
+const Overrides kNominal = {{"scenario.wind.enabled", "false"},
+                            {"scenario.sensors.noise", "false"}};
 
 // The study's model overrides followed by `extra` (which win).
 Overrides with_model(const StudyConfig& c, const Overrides& extra = {}) {
@@ -51,14 +48,16 @@ Overrides with_model(const StudyConfig& c, const Overrides& extra = {}) {
 }
 
 // The derivative factors the covered bound carries (the campaign's, unless parameter_cover is off).
-std::vector<linearize::ParameterRange> covered_parameters(const StudyConfig& c, const sim::Scenario& sc) {
+std::vector<linearize::ParameterRange> covered_parameters(const StudyConfig& c,
+                                                          const sim::Scenario& sc) {
   if (!c.parameter_cover) return {};
   return linearize::campaign_parameter_ranges(c.campaign_file, sc.aircraft->uncertainty);
 }
 
 // The linearisation of the study (as hale linearize), its problem file written at bound b with
 // the parameter channels of the covered bound.
-linearize::TakeoffAnalysisSettings analysis_settings(const StudyConfig& c, const sim::Scenario& sc, double b) {
+linearize::TakeoffAnalysisSettings analysis_settings(const StudyConfig& c, const sim::Scenario& sc,
+                                                     double b) {
   linearize::TakeoffAnalysisSettings s;
   s.grid_s = c.grid_s;
   s.order = c.order;
@@ -103,13 +102,16 @@ StudyProblems split_problem(iqc::AnalysisProblem covered) {
 StudyProblems load_problems_from(const std::string& file, const StepContext& x) {
   return split_problem(load_problem_file(file, x));
 }
-StudyProblems load_problems(const StepContext& x) { return load_problems_from(x.study_dir + "/2-linearize/problem.yaml", x); }
+StudyProblems load_problems(const StepContext& x) {
+  return load_problems_from(x.study_dir + "/2-linearize/problem.yaml", x);
+}
 
 // One robust bound at b (and final time tf_s if given) as a JSON record.
 json bound_record_quiet(iqc::AnalysisProblem p, double b, double tf_s, std::string& line,
                         const json& seed = json()) {
   p.uncertainty.set_bound(b);
-  if (seed.is_array() && !seed.empty()) p.settings.seeds.insert(p.settings.seeds.begin(), seed.get<std::vector<double>>());
+  if (seed.is_array() && !seed.empty())
+    p.settings.seeds.insert(p.settings.seeds.begin(), seed.get<std::vector<double>>());
   if (tf_s > 0.0) {
     p.horizon.tf_s = tf_s;
     iqc::validate_horizon(p, "horizons_s");
@@ -130,8 +132,8 @@ json bound_record_quiet(iqc::AnalysisProblem p, double b, double tf_s, std::stri
   j["phase_margin_deg"] = disk_phase_margin_deg(b);
   std::ostringstream l;
   l << "    b = " << b << ", T = " << p.horizon.tf_s << " s: "
-    << (r.feasible ? "bound " + std::to_string(r.bound) + " m" : "infeasible (" + r.reason + ")") << " ("
-    << r.seconds << " s)\n";
+    << (r.feasible ? "bound " + std::to_string(r.bound) + " m" : "infeasible (" + r.reason + ")")
+    << " (" << r.seconds << " s)\n";
   line = l.str();
   return j;
 }
@@ -144,14 +146,15 @@ json bound_record(const iqc::AnalysisProblem& p, double b, std::ostream& log, do
   return j;
 }
 
-// Independent bounds (b, final time) computed concurrently, one single-threaded analysis per
-// worker: the population of one analysis does not keep two cores busy (its bisections are
-// sequential), whole analyses do. Each analysis is deterministic for any thread count, so the
+// Independent bounds (b, final time) computed concurrently (OpenMP), one single-threaded
+// analysis per worker: the population of one analysis does not keep two cores busy (its bisections
+// are sequential), whole analyses do. Each analysis is deterministic for any thread count, so the
 // results do not depend on the schedule; they come back in the order of `cases`.
 // `seeds`, if given, holds one multiplier (search coordinates, or null) per case: the optimum of
 // a neighbouring problem, the first member of that analysis's population.
-std::vector<json> bound_records(const iqc::AnalysisProblem& p, const std::vector<std::pair<double, double>>& cases,
-                                int workers, std::ostream& log, const std::vector<json>& seeds = {}) {
+std::vector<json> bound_records(const iqc::AnalysisProblem& p,
+                                const std::vector<std::pair<double, double>>& cases, int workers,
+                                std::ostream& log, const std::vector<json>& seeds = {}) {
   std::vector<json> out(cases.size());
   const auto seed_of = [&](std::size_t i) { return i < seeds.size() ? seeds[i] : json(); };
   if (workers <= 1 || cases.size() <= 1) {
@@ -161,26 +164,22 @@ std::vector<json> bound_records(const iqc::AnalysisProblem& p, const std::vector
   }
   iqc::AnalysisProblem single = p;
   single.settings.optimizer.threads = 1;
-  std::atomic<std::size_t> next{0};
   std::mutex log_mutex;
   std::exception_ptr failure;
-  std::vector<std::thread> pool;
-  for (int w = 0; w < std::min<int>(workers, static_cast<int>(cases.size())); ++w) {
-    pool.emplace_back([&] {
-      for (std::size_t i = next++; i < cases.size(); i = next++) {
-        try {
-          std::string line;
-          out[i] = bound_record_quiet(single, cases[i].first, cases[i].second, line, seed_of(i));
-          const std::lock_guard lock(log_mutex);
-          log << line << std::flush;
-        } catch (...) {
-          const std::lock_guard lock(log_mutex);
-          if (!failure) failure = std::current_exception();
-        }
-      }
-    });
+  const auto n = static_cast<long>(cases.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(std::min <long>(workers, n))
+  for (long i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    try {
+      std::string line;
+      out[k] = bound_record_quiet(single, cases[k].first, cases[k].second, line, seed_of(k));
+      const std::lock_guard lock(log_mutex);
+      log << line << std::flush;
+    } catch (...) {  // an exception must not leave the parallel region
+      const std::lock_guard lock(log_mutex);
+      if (!failure) failure = std::current_exception();
+    }
   }
-  for (auto& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
   return out;
 }
@@ -191,9 +190,12 @@ int worker_count(const StepContext& x) {
 }
 
 void write_records_csv(const std::string& path, const json& records) {
-  std::vector<std::string> cols = {"b", "final_time_s", "feasible", "gamma", "bound_m", "gain_margin_db",
-                                   "phase_margin_deg", "riccati_solves", "seconds"};
-  Eigen::MatrixXd t(static_cast<Eigen::Index>(records.size()), static_cast<Eigen::Index>(cols.size()));
+  std::vector<std::string> cols = {
+      "b",       "final_time_s",   "feasible",         "gamma",
+      "bound_m", "gain_margin_db", "phase_margin_deg", "riccati_solves",
+      "seconds"};
+  Eigen::MatrixXd t(static_cast<Eigen::Index>(records.size()),
+                    static_cast<Eigen::Index>(cols.size()));
   for (std::size_t i = 0; i < records.size(); ++i) {
     const json& r = records[i];
     const auto row = static_cast<Eigen::Index>(i);
@@ -277,8 +279,12 @@ json step_bounds(const StudyConfig& c, const StepContext& x) {
   // The paper's wind scaling: its Eq. 17 energy used as the L2 norm of the wind (docs/study.md).
   // The bound is linear in the norm: gamma times that number.
   const double paper_norm = (*x.done)["2-linearize"]["summary"]["wind"]["energy_m3ps2"];
-  const auto scaled = [&](const json& r) { return r["feasible"].get<bool>() ? json(r["gamma"].get<double>() * paper_norm) : json(nullptr); };
-  j["paper_wind_scaling"] = {{"norm", paper_norm}, {"bound_m", scaled(j["design"])}, {"covered_bound_m", scaled(j["design_covered"])}};
+  const auto scaled = [&](const json& r) {
+    return r["feasible"].get<bool>() ? json(r["gamma"].get<double>() * paper_norm) : json(nullptr);
+  };
+  j["paper_wind_scaling"] = {{"norm", paper_norm},
+                             {"bound_m", scaled(j["design"])},
+                             {"covered_bound_m", scaled(j["design_covered"])}};
   // Fig. 7: coarse steps until infeasible, then bisection of the edge.
   json sweep = json::array();
   double last_feasible = -1.0;
@@ -293,7 +299,8 @@ json step_bounds(const StudyConfig& c, const StepContext& x) {
   const int workers = worker_count(x);
   for (std::size_t k = 0; k < coarse.size() && first_infeasible < 0.0;) {
     std::vector<std::pair<double, double>> wave;
-    for (; k < coarse.size() && wave.size() < static_cast<std::size_t>(workers); ++k) wave.emplace_back(coarse[k], -1.0);
+    for (; k < coarse.size() && wave.size() < static_cast<std::size_t>(workers); ++k)
+      wave.emplace_back(coarse[k], -1.0);
     for (json& r : bound_records(p, wave, workers, log)) {
       const double b = r["b"];
       if (first_infeasible >= 0.0 && b > first_infeasible) continue;  // beyond the edge: not needed
@@ -326,7 +333,8 @@ json step_bounds(const StudyConfig& c, const StepContext& x) {
     last_feasible = lo;
     first_infeasible = hi;
   }
-  std::sort(sweep.begin(), sweep.end(), [](const json& a, const json& b) { return a["b"] < b["b"]; });
+  std::sort(sweep.begin(), sweep.end(),
+            [](const json& a, const json& b) { return a["b"] < b["b"]; });
   j["sweep"] = sweep;
   j["largest_feasible_b"] = last_feasible >= 0.0 ? json(last_feasible) : json(nullptr);
   j["first_infeasible_b"] = first_infeasible >= 0.0 ? json(first_infeasible) : json(nullptr);
@@ -340,7 +348,8 @@ json step_bounds(const StudyConfig& c, const StepContext& x) {
   }
   j["clearance_m"] = clearance;
   j["impact_b"] = impact >= 0.0 ? json(impact) : json(nullptr);
-  j["impact_by_infeasibility"] = impact >= 0.0 && first_infeasible >= 0.0 && impact >= first_infeasible;
+  j["impact_by_infeasibility"] =
+      impact >= 0.0 && first_infeasible >= 0.0 && impact >= first_infeasible;
   if (impact >= 0.0) {
     j["impact_gain_margin_db"] = disk_gain_margin_db(impact);
     j["impact_phase_margin_deg"] = disk_phase_margin_deg(impact);
@@ -382,7 +391,8 @@ struct DispersedValue {
   double nominal = 0.0;
 };
 bool dispersed_range(const StudyConfig& c, const std::string& key, DispersedValue& out) {
-  const mc::Campaign campaign = mc::load_campaign(c.campaign_file, cli::bind_takeoff(c.scenario_file).nominal);
+  const mc::Campaign campaign =
+      mc::load_campaign(c.campaign_file, cli::bind_takeoff(c.scenario_file).nominal);
   for (const mc::Dispersion& d : campaign.dispersions) {
     if (d.key != key) continue;
     out.nominal = d.nominal;
@@ -426,7 +436,8 @@ std::vector<Overrides> parameter_corners(const std::vector<linearize::ParameterR
   for (std::size_t k = 0; k < corners; ++k) {
     Overrides o;
     for (std::size_t i = 0; i < params.size(); ++i)
-      o.push_back({parameter_key(params[i]), number_text(((k >> i) & 1U) != 0 ? params[i].high : params[i].low)});
+      o.push_back({parameter_key(params[i]),
+                   number_text(((k >> i) & 1U) != 0 ? params[i].high : params[i].low)});
     out.push_back(o);
   }
   return out;
@@ -438,8 +449,10 @@ std::vector<Overrides> parameter_corners(const std::vector<linearize::ParameterR
 // not made about (docs/study.md). Nonlinear runs on the output grid, in parallel (each its own
 // run; reduced in index order).
 json trajectory_term(const StudyConfig& c, const std::string& key, const DispersedValue& range,
-                     const std::vector<linearize::ParameterRange>& params, const std::string& file) {
-  const sim::SimulationResult nominal = sim::simulate(sim::load_scenario(c.scenario_file, with_model(c, kNominal)));
+                     const std::vector<linearize::ParameterRange>& params,
+                     const std::string& file) {
+  const sim::SimulationResult nominal =
+      sim::simulate(sim::load_scenario(c.scenario_file, with_model(c, kNominal)));
   const int ch = nominal.channel("altitude_m");
   const int tc = nominal.channel("time_s");
   HALE_DEMAND(ch >= 0 && tc >= 0, "the simulation records time_s and altitude_m");
@@ -457,7 +470,8 @@ json trajectory_term(const StudyConfig& c, const std::string& key, const Dispers
       so.push_back({key, number_text(v)});
       // A scenario value reuses the corner's aircraft and laws; another one loads them again.
       cases.push_back(key.rfind("scenario.", 0) == 0
-                          ? sim::load_scenario_with(c.scenario_file, overrides_with_prefix(so, "scenario"),
+                          ? sim::load_scenario_with(c.scenario_file,
+                                                    overrides_with_prefix(so, "scenario"),
                                                     base.aircraft, base.laws)
                           : sim::load_scenario(c.scenario_file, so));
       std::string label = key + " = " + number_text(v);
@@ -470,15 +484,19 @@ json trajectory_term(const StudyConfig& c, const std::string& key, const Dispers
   for (std::size_t i = 0; i < cases.size(); ++i) results[i] = sim::simulate(cases[i]);
 
   const Eigen::Index n = nominal.history.rows();
-  // time, max |dh| (all), dh at low, dh at high (nominal factors), max |dh| with the nominal factors
+  // time, max |dh| (all), dh at low, dh at high (nominal factors), max |dh| with the nominal
+  // factors
   Eigen::MatrixXd table = Eigen::MatrixXd::Zero(n, 5);
   table.col(0) = nominal.history.col(tc);
   json runs = json::array();
   for (std::size_t i = 0; i < results.size(); ++i) {
     const sim::SimulationResult& r = results[i];
-    runs.push_back({{"case", labels[i]}, {"status", sim::to_string(r.status)}, {"reason", r.reason}});
+    runs.push_back(
+        {{"case", labels[i]}, {"status", sim::to_string(r.status)}, {"reason", r.reason}});
     if (r.status != sim::RunStatus::kOk || r.history.rows() != n)
-      return {{"ok", false}, {"reason", "the takeoff at " + labels[i] + ": " + sim::to_string(r.status) + " " + r.reason}};
+      return {{"ok", false},
+              {"reason",
+               "the takeoff at " + labels[i] + ": " + sim::to_string(r.status) + " " + r.reason}};
     const Eigen::VectorXd dh = r.history.col(ch) - nominal.history.col(ch);
     table.col(1) = table.col(1).cwiseMax(dh.cwiseAbs());
     const auto sample = static_cast<int>(i % static_cast<std::size_t>(c.trajectory_samples));
@@ -489,11 +507,12 @@ json trajectory_term(const StudyConfig& c, const std::string& key, const Dispers
     }
   }
   write_csv_file(file,
-                 {"time_s", "max_abs_dev_altitude_m", "dev_altitude_m_at_low", "dev_altitude_m_at_high",
-                  "max_abs_dev_altitude_m_nominal_factors"},
+                 {"time_s", "max_abs_dev_altitude_m", "dev_altitude_m_at_low",
+                  "dev_altitude_m_at_high", "max_abs_dev_altitude_m_nominal_factors"},
                  table);
   json params_json = json::array();
-  for (const auto& q : params) params_json.push_back({{"key", parameter_key(q)}, {"low", q.low}, {"high", q.high}});
+  for (const auto& q : params)
+    params_json.push_back({{"key", parameter_key(q)}, {"low", q.low}, {"high", q.high}});
   return {{"ok", true},
           {"reason", ""},
           {"runs", runs},
@@ -507,7 +526,8 @@ json trajectory_term(const StudyConfig& c, const std::string& key, const Dispers
 double neighbour_difference(const json& a, const json& b) {
   double worst = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) {
-    if (!a[i]["feasible"].get<bool>() || !b[i]["feasible"].get<bool>()) return std::numeric_limits<double>::infinity();
+    if (!a[i]["feasible"].get<bool>() || !b[i]["feasible"].get<bool>())
+      return std::numeric_limits<double>::infinity();
     const double x = a[i]["bound_m"], y = b[i]["bound_m"];
     worst = std::max(worst, std::abs(x - y) / std::max(x, y));
   }
@@ -516,10 +536,12 @@ double neighbour_difference(const json& a, const json& b) {
 
 // The bounds over the horizons about the trajectory at `value` of the covered key, as the
 // linearisation step makes them, seeded with a neighbour's multipliers; written to `dir`.
-json trajectory_records(const StudyConfig& c, const StepContext& x, const std::string& key, double value,
-                        const json& seeds, const std::string& dir, std::string& failure) {
+json trajectory_records(const StudyConfig& c, const StepContext& x, const std::string& key,
+                        double value, const json& seeds, const std::string& dir,
+                        std::string& failure) {
   *x.log << "    trajectory at " << key << " = " << value << ":\n" << std::flush;
-  const sim::Scenario sc = sim::load_scenario(c.scenario_file, with_model(c, {{key, number_text(value)}}));
+  const sim::Scenario sc =
+      sim::load_scenario(c.scenario_file, with_model(c, {{key, number_text(value)}}));
   const linearize::TakeoffAnalysisSettings s = analysis_settings(c, sc, c.horizon_bound);
   const linearize::TakeoffAnalysis a = linearize::analyse_takeoff(sc, s);
   if (!a.ok) {
@@ -537,9 +559,11 @@ json trajectory_cover(const StudyConfig& c, const StepContext& x, const json& no
   const std::string& key = c.trajectory_cover;
   DispersedValue range;
   if (!dispersed_range(c, key, range)) return {{"key", key}, {"dispersed", false}};
-  json cover = {{"key", key}, {"dispersed", true}, {"low", range.low}, {"high", range.high}, {"ok", true}, {"reason", ""}};
+  json cover = {{"key", key},         {"dispersed", true}, {"low", range.low},
+                {"high", range.high}, {"ok", true},        {"reason", ""}};
   const sim::Scenario sc = sim::load_scenario(c.scenario_file, with_model(c));
-  cover["term"] = trajectory_term(c, key, range, covered_parameters(c, sc), x.dir + "/trajectory_term.csv");
+  cover["term"] =
+      trajectory_term(c, key, range, covered_parameters(c, sc), x.dir + "/trajectory_term.csv");
   if (!cover["term"]["ok"].get<bool>()) {
     cover["ok"] = false;
     cover["reason"] = cover["term"]["reason"];
@@ -551,7 +575,8 @@ json trajectory_cover(const StudyConfig& c, const StepContext& x, const json& no
   std::map<double, json> grid = {{range.nominal, nominal_records}};
   const auto add = [&](double value, const json& seeds) {
     std::string failure;
-    json records = trajectory_records(c, x, key, value, seeds, x.dir + "/trajectory_" + number_text(value), failure);
+    json records = trajectory_records(c, x, key, value, seeds,
+                                      x.dir + "/trajectory_" + number_text(value), failure);
     if (!failure.empty()) {
       cover["ok"] = false;
       cover["reason"] = failure;
@@ -597,7 +622,8 @@ json trajectory_cover(const StudyConfig& c, const StepContext& x, const json& no
       json& m = combined[i];
       if (value == range.nominal) continue;
       m["gamma"] = nullptr;  // a largest bound over problems, not one problem's gain
-      m["riccati_solves"] = m["riccati_solves"].get<long>() + records[i]["riccati_solves"].get<long>();
+      m["riccati_solves"] =
+          m["riccati_solves"].get<long>() + records[i]["riccati_solves"].get<long>();
       m["seconds"] = m["seconds"].get<double>() + records[i]["seconds"].get<double>();
       if (!records[i]["feasible"].get<bool>()) {
         m["feasible"] = false;
@@ -640,7 +666,8 @@ json step_horizons(const StudyConfig& c, const StepContext& x) {
   j["records"] = records;
   if (!c.trajectory_cover.empty()) {
     j["cover"] = trajectory_cover(c, x, records);
-    if (j["cover"].contains("records")) write_records_csv(x.dir + "/horizons_cover.csv", j["cover"]["records"]);
+    if (j["cover"].contains("records"))
+      write_records_csv(x.dir + "/horizons_cover.csv", j["cover"]["records"]);
   }
   j["seconds"] = seconds_since(t0);
   return j;
@@ -704,7 +731,8 @@ json step_worst_case(const StudyConfig& c, const StepContext& x) {
     replays.push_back(rp);
   }
   // The downward replay is the one that matters for the ground; report it first.
-  const bool minus_down = replays[1]["deviation_m"].get<double>() < replays[0]["deviation_m"].get<double>();
+  const bool minus_down =
+      replays[1]["deviation_m"].get<double>() < replays[0]["deviation_m"].get<double>();
   j["replays"] = replays;
   j["down"] = replays[minus_down ? 1 : 0];
   j["wind_l2_norm"] = sig.l2_norm;
@@ -720,7 +748,8 @@ json step_montecarlo(const StudyConfig& c, const StepContext& x) {
   o.threads = x.threads;
   o.out_dir = x.dir;
   o.resume = x.resume && fs::exists(x.dir + "/journal.jsonl");
-  const json& design = (*x.done)["3-bounds"]["design_covered"];  // the bound that covers the campaign's set
+  const json& design =
+      (*x.done)["3-bounds"]["design_covered"];  // the bound that covers the campaign's set
   if (!design["bound_m"].is_null()) o.bound = design["bound_m"].get<double>();
   o.quiet = x.quiet;
   for (const auto& m : c.model_overrides) o.set.push_back(m.path + "=" + m.value);
@@ -744,12 +773,14 @@ namespace {
 std::vector<json> other_bound_records(const StudyConfig& c, const json& bounds) {
   std::vector<json> feasible;
   for (const json& r : bounds["sweep"])
-    if (r["feasible"].get<bool>() && std::abs(r["b"].get<double>() - c.design_bound) > 1e-9) feasible.push_back(r);
+    if (r["feasible"].get<bool>() && std::abs(r["b"].get<double>() - c.design_bound) > 1e-9)
+      feasible.push_back(r);
   std::vector<json> out;
   const auto n = static_cast<int>(feasible.size());
   const int k = std::min(c.lower_other_bounds, n);
   for (int i = 0; i < k; ++i) {
-    const int index = k == 1 ? n - 1 : static_cast<int>(std::lround(static_cast<double>(i) * (n - 1) / (k - 1)));
+    const int index =
+        k == 1 ? n - 1 : static_cast<int>(std::lround(static_cast<double>(i) * (n - 1) / (k - 1)));
     out.push_back(feasible[static_cast<std::size_t>(index)]);
   }
   return out;
@@ -766,7 +797,8 @@ json sandwich_row(const worstcase::Sandwich& s, const std::string& search, doubl
 // the trajectories at the ends of its range plus the trajectory term), or NaN.
 double covered_envelope_at_end(const StepContext& x) {
   const json& hz = (*x.done)["4-horizons"];
-  if (!hz.contains("cover") || !hz["cover"].value("ok", false) || !hz["cover"].value("dispersed", false))
+  if (!hz.contains("cover") || !hz["cover"].value("ok", false) ||
+      !hz["cover"].value("dispersed", false))
     return std::nan("");
   const json& last = hz["cover"]["records"].back();
   if (!last["feasible"].get<bool>()) return std::nan("");
@@ -776,7 +808,6 @@ double covered_envelope_at_end(const StepContext& x) {
 }
 
 double number_or_nan(const json& v) { return v.is_null() ? std::nan("") : v.get<double>(); }
-
 
 // The largest |dh(t_end)| of the campaign, or NaN.
 double campaign_worst(const StepContext& x) {
@@ -806,7 +837,8 @@ json varied_search(const StudyConfig& c, const worstcase::TakeoffSearchSettings&
   worstcase::TakeoffSearchSettings s = design_settings;
   cli::apply_campaign(c.campaign_file, c.scenario_file, true, s);
   if (!all)
-    std::erase_if(s.parameters, [&](const worstcase::ParameterRange& r) { return r.key != c.trajectory_cover; });
+    std::erase_if(s.parameters,
+                  [&](const worstcase::ParameterRange& r) { return r.key != c.trajectory_cover; });
   s.warm_winds = {worstcase::wind_signal(design.best_series.realisation)};
   s.warm_deltas = {design.best_series.realisation.delta};
   s.rounds = 1;
@@ -815,7 +847,9 @@ json varied_search(const StudyConfig& c, const worstcase::TakeoffSearchSettings&
   json j;
   j["parameters"] = json::array();
   for (std::size_t i = 0; i < s.parameters.size(); ++i)
-    j["parameters"].push_back({{"key", s.parameters[i].key}, {"low", s.parameters[i].lo}, {"high", s.parameters[i].hi},
+    j["parameters"].push_back({{"key", s.parameters[i].key},
+                               {"low", s.parameters[i].lo},
+                               {"high", s.parameters[i].hi},
                                {"worst", r.best.realisation.parameters[i]}});
   j["deviation_m"] = r.best.evaluation.deviation_m;
   j["lower_m"] = std::abs(r.best.evaluation.deviation_m);
@@ -838,10 +872,12 @@ void log_sandwich(std::ostream& log, const json& rows) {
     }
     return t.str();
   };
-  log << "    the sandwich, |dh(T)| [m]: linear lower, nonlinear lower (a trajectory) and IQC upper, gap\n";
+  log << "    the sandwich, |dh(T)| [m]: linear lower, nonlinear lower (a trajectory) and IQC "
+         "upper, gap\n";
   for (const json& r : rows)
-    log << "      b = " << text(r["b"]) << ": " << text(r["linear_lower_m"]) << ", " << text(r["nonlinear_lower_m"])
-        << ", " << text(r["upper_m"]) << ", gap " << text(r["gap"], 100.0) << " %\n";
+    log << "      b = " << text(r["b"]) << ": " << text(r["linear_lower_m"]) << ", "
+        << text(r["nonlinear_lower_m"]) << ", " << text(r["upper_m"]) << ", gap "
+        << text(r["gap"], 100.0) << " %\n";
 }
 
 void write_lower_bounds_csv(const std::string& path, const json& rows) {
@@ -849,10 +885,12 @@ void write_lower_bounds_csv(const std::string& path, const json& rows) {
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const json& r = rows[i];
     table.row(static_cast<Eigen::Index>(i)) << r["b"].get<double>(), number_or_nan(r["upper_m"]),
-        r["linear_lower_m"].get<double>(), number_or_nan(r["nonlinear_lower_m"]), number_or_nan(r["mc_worst_m"]),
-        number_or_nan(r["gap"]);
+        r["linear_lower_m"].get<double>(), number_or_nan(r["nonlinear_lower_m"]),
+        number_or_nan(r["mc_worst_m"]), number_or_nan(r["gap"]);
   }
-  write_csv_file(path, {"b", "iqc_upper_m", "linear_lower_m", "nonlinear_lower_m", "mc_worst_m", "gap"}, table);
+  write_csv_file(path,
+                 {"b", "iqc_upper_m", "linear_lower_m", "nonlinear_lower_m", "mc_worst_m", "gap"},
+                 table);
 }
 }  // namespace
 
@@ -872,7 +910,8 @@ json step_lower_bounds(const StudyConfig& c, const StepContext& x) {
   const worstcase::Sandwich design = worstcase::sandwich_at(p, c.design_bound, base);
   worstcase::TakeoffSearchSettings design_settings = base;
   worstcase::complete_search_settings(p, c.design_bound, design_settings);
-  worstcase::write_realisation(design_settings, *design.nonlinear, design.nonlinear->best, x.dir + "/worst-design");
+  worstcase::write_realisation(design_settings, *design.nonlinear, design.nonlinear->best,
+                               x.dir + "/worst-design");
   rows.push_back(sandwich_row(design, "nominal", mc_worst));
   for (const auto& l : design.nonlinear->log) log << "      " << l << "\n";
 
@@ -882,7 +921,8 @@ json step_lower_bounds(const StudyConfig& c, const StepContext& x) {
   for (const bool all : {false, true}) {
     if (!all && c.trajectory_cover.empty()) continue;
     const std::string name = all ? "all_parameters" : "covered_dispersion";
-    log << "    design b: wind, Delta and " << (all ? "every campaign parameter" : c.trajectory_cover) << "\n";
+    log << "    design b: wind, Delta and "
+        << (all ? "every campaign parameter" : c.trajectory_cover) << "\n";
     json v = varied_search(c, design_settings, *design.nonlinear, all, x.dir + "/worst-" + name);
     // The covering envelope at T (the bounds about the grid of the covered dispersion plus the
     // trajectory term) covers the search that varies that dispersion. Its bounds are the disk's,
@@ -891,8 +931,8 @@ json step_lower_bounds(const StudyConfig& c, const StepContext& x) {
     const double covered = covered_envelope_at_end(x);
     v["covered_envelope_at_end_m"] = std::isfinite(covered) ? json(covered) : json(nullptr);
     v["covered"] = !all;
-    log << "      |dh(T)| = " << v["lower_m"].get<double>() << " m (" << v["simulations"] << " runs, " << v["seconds"]
-        << " s)\n";
+    log << "      |dh(T)| = " << v["lower_m"].get<double>() << " m (" << v["simulations"]
+        << " runs, " << v["seconds"] << " s)\n";
     varied[name] = v;
   }
   j["varied"] = varied;
@@ -905,14 +945,15 @@ json step_lower_bounds(const StudyConfig& c, const StepContext& x) {
   for (const json& rec : other_bound_records(c, (*x.done)["3-bounds"])) {
     const double b = rec["b"];
     log << "    b = " << b << ": wind and Delta\n";
-    rows.push_back(sandwich_row(worstcase::sandwich_at(p, b, quick, rec["bound_m"].get<double>()), "nominal", mc_worst));
+    rows.push_back(sandwich_row(worstcase::sandwich_at(p, b, quick, rec["bound_m"].get<double>()),
+                                "nominal", mc_worst));
   }
   std::sort(rows.begin(), rows.end(), [](const json& a, const json& b) { return a["b"] < b["b"]; });
   j["rows"] = rows;
   log_sandwich(log, rows);
   write_lower_bounds_csv(x.dir + "/lower_bounds.csv", rows);
-  j["design_replay"] =
-      worstcase::replay_command(design_settings, design.nonlinear->best.realisation, x.dir + "/worst-design");
+  j["design_replay"] = worstcase::replay_command(
+      design_settings, design.nonlinear->best.realisation, x.dir + "/worst-design");
   j["seconds"] = seconds_since(t0);
   return j;
 }

@@ -3,7 +3,7 @@
 IQC bound on the altitude deviation over the campaign's set, and the CDF of |dh(T)| of the runs
 against the bound (the paper's Fig. 9a), written as a PNG.
 
-    PYTHONPATH=build-py/python /usr/bin/python3 examples/python/takeoff_cdf.py --runs 40 --out results/python-cdf
+    PYTHONPATH=build/python /usr/bin/python3 examples/python/takeoff_cdf.py --runs 40 --out results/python-cdf
 
 Run from the source tree (the data paths are relative to it). docs/python.md describes the module.
 """

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 #include <sys/wait.h>
+#include "tests/support/scratch.hpp"
 
 namespace hale::testing {
 
@@ -32,7 +33,7 @@ inline CliResult run_hale(const std::string& args) {
 }
 
 inline std::string temp_dir(const std::string& name) {
-  const auto p = std::filesystem::temp_directory_path() / ("hale_cli_" + name);
+  const auto p = hale::testing::scratch_root() / ("hale_cli_" + name);
   std::filesystem::remove_all(p);
   return p.string();
 }

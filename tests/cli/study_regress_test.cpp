@@ -4,6 +4,7 @@
 // really is beyond its tolerance; a run folder that is not a study, or a tolerance file with an
 // unknown key, is bad input.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
@@ -20,7 +21,8 @@ namespace {
 // not compared; tests/cli/study_test.cpp runs them).
 const std::string kSmall =
     " --config data/studies/takeoff.yaml --set monte_carlo.runs=16 --set iqc.bound_sweep.step=0.5"
-    " --set iqc.bound_sweep.stop=0.51 --set 'iqc.horizons_s=[5, 10]' --set lower_bounds.enabled=false --quiet";
+    " --set iqc.bound_sweep.stop=0.51 --set 'iqc.horizons_s=[5, 10]' --set "
+    "lower_bounds.enabled=false --quiet";
 
 // The study exits 1 if a claim fails; the comparison needs only a finished study.
 void run_study(const std::string& dir, const std::string& extra) {
@@ -30,7 +32,8 @@ void run_study(const std::string& dir, const std::string& extra) {
 }
 
 TEST(StudyRegress, RerunPassesAndChangedLawIsReported) {
-  const std::string base = temp_dir("sreg_base"), rerun = temp_dir("sreg_rerun"), changed = temp_dir("sreg_changed");
+  const std::string base = temp_dir("sreg_base"), rerun = temp_dir("sreg_rerun"),
+                    changed = temp_dir("sreg_changed");
   run_study(base, " --threads 2");
   run_study(rerun, " --threads 1 --no-figures");
   run_study(changed, " --threads 2 --no-figures --set fcs.pitch.k_theta=" + changed_gain());
@@ -39,7 +42,25 @@ TEST(StudyRegress, RerunPassesAndChangedLawIsReported) {
   EXPECT_EQ(same.exit_code, 0) << same.output;
   EXPECT_EQ(same.output.find("REGRESSION"), std::string::npos) << same.output;
   EXPECT_NE(same.output.find("bound at the design b"), std::string::npos) << same.output;
-  EXPECT_NE(same.output.find("Monte-Carlo dh(t_end) quantile 0.5"), std::string::npos) << same.output;
+  EXPECT_NE(same.output.find("Monte-Carlo dh(t_end) quantile 0.5"), std::string::npos)
+      << same.output;
+
+  // Grid points equal to the rounding of start + k step are the same points (another
+  // floating-point evaluation order moves b by an ulp); a grid that really differs is not
+  // comparable.
+  for (const double shift : {1e-16, 1e-6}) {
+    const std::string moved = temp_dir(shift < 1e-9 ? "sreg_ulp" : "sreg_moved");
+    std::filesystem::create_directories(moved);
+    std::ifstream in(rerun + "/study.json");
+    nlohmann::json j = nlohmann::json::parse(in);
+    for (auto& point : j["steps"]["3-bounds"]["sweep"])
+      point["b"] = point["b"].get<double>() * (1.0 + shift) + shift;
+    std::ofstream(moved + "/study.json") << j.dump(2);
+    std::filesystem::copy_file(rerun + "/claims.json", moved + "/claims.json",
+                               std::filesystem::copy_options::overwrite_existing);
+    const CliResult r = run_hale("regress --baseline " + base + " --run " + moved);
+    EXPECT_EQ(r.exit_code, shift < 1e-9 ? 0 : 2) << shift << ": " << r.output;
+  }
 
   const CliResult diff = run_hale("regress --baseline " + base + " --run " + changed);
   EXPECT_EQ(diff.exit_code, 1) << diff.output;
@@ -62,7 +83,8 @@ TEST(StudyRegress, RerunPassesAndChangedLawIsReported) {
   const std::string tol = temp_dir("sreg_worse_only");
   std::filesystem::create_directories(tol);
   std::ofstream(tol + "/t.yaml") << "study: {worse_only: true}\n";
-  const CliResult lenient = run_hale("regress --baseline " + base + " --run " + changed + " --tolerance " + tol + "/t.yaml");
+  const CliResult lenient = run_hale("regress --baseline " + base + " --run " + changed +
+                                     " --tolerance " + tol + "/t.yaml");
   EXPECT_EQ(lenient.output.find("REGRESSION (better)"), std::string::npos) << lenient.output;
   std::istringstream lenient_lines(lenient.output);
   while (std::getline(lenient_lines, line)) {  // what fails leniently fails strictly too
@@ -75,12 +97,14 @@ TEST(StudyRegress, RerunPassesAndChangedLawIsReported) {
 TEST(StudyRegress, BadInputExitsWithTwo) {
   const std::string base = temp_dir("sreg_bad_base"), tol = temp_dir("sreg_bad_tol");
   run_study(base, " --threads 2 --no-figures --set monte_carlo.runs=4");
-  const CliResult not_study = run_hale("regress --baseline " + base + " --run data/baselines/takeoff-nominal");
+  const CliResult not_study =
+      run_hale("regress --baseline " + base + " --run data/baselines/takeoff-nominal");
   EXPECT_EQ(not_study.exit_code, 2) << not_study.output;
   EXPECT_NE(not_study.output.find("study.json"), std::string::npos) << not_study.output;
   std::filesystem::create_directories(tol);
   std::ofstream(tol + "/t.yaml") << "study:\n  bound_relativ: 0.01\n";
-  const CliResult typo = run_hale("regress --baseline " + base + " --run " + base + " --tolerance " + tol + "/t.yaml");
+  const CliResult typo =
+      run_hale("regress --baseline " + base + " --run " + base + " --tolerance " + tol + "/t.yaml");
   EXPECT_EQ(typo.exit_code, 2) << typo.output;
   EXPECT_NE(typo.output.find("bound_relativ"), std::string::npos) << typo.output;
 }

@@ -7,12 +7,13 @@
 #include <fstream>
 
 #include "common/error.hpp"
+#include "tests/support/scratch.hpp"
 
 namespace hale {
 namespace {
 
 std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("hale_csv_" + name)).string();
+  return (hale::testing::scratch_root() / ("hale_csv_" + name)).string();
 }
 
 TEST(Csv, WriteThenReadRoundTripsBitExactly) {

@@ -13,6 +13,7 @@
 #include "common/csv.hpp"
 #include "common/error.hpp"
 #include "common/yaml_access.hpp"
+#include "tests/support/scratch.hpp"
 
 namespace hale {
 namespace {
@@ -22,7 +23,7 @@ namespace fs = std::filesystem;
 class InputFiles : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
+    dir_ = hale::testing::scratch_root() /
            ("hale_input_files_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);

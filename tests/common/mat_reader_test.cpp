@@ -1,18 +1,15 @@
 // The MATLAB v5 reader of common/mat_io.hpp (read_mat_file) on files it did not write:
 // - files written by matio here in the test (uncompressed and zlib-compressed doubles of rank 2
 //   and 3, a double stored as bytes the way MATLAB saves integer-valued doubles, a char matrix, a
-//   cell of strings, an int64 scalar, a v7.3 HDF5 file); a compressed cell of strings from matio
-//   is refused today (DISABLED_ReadsACompressedCellOfStringsWrittenByMatio says why);
+//   cell of strings, integer, single and logical arrays, a v7.3 HDF5 file); a compressed cell of
+//   strings from matio is refused today (DISABLED_ReadsACompressedCellOfStringsWrittenByMatio);
 // - files written by SciPy (scipy.io.savemat), committed in tests/common/data/ with the script
 //   that made them (make_mat_fixtures.py; CI may have no SciPy): the doubles, defined there by
 //   exact IEEE formulas that this test recomputes, must come back bit for bit (signed zero,
 //   subnormal, extremes, inf and nan included), SciPy's 1-D arrays as 1 x n rows, its char
 //   matrices and object arrays as string lists.
-// SciPy saves a Python integer such as nw as int64, and a dict as a struct. Today the reader
-// refuses both with an InputError naming the file and the variable (asserted below). The issue
-// filed to change that asks to accept integer scalars where a count is expected and to ignore
-// variables that are not read; its tests are written here as DISABLED_ tests, to be enabled with
-// that change (the library is not changed with these tests).
+// SciPy saves a Python integer such as nw as int64 (read as a double) and a dict as a struct
+// (not read, listed in `skipped`).
 #include <gtest/gtest.h>
 #include <matio.h>
 
@@ -21,12 +18,14 @@
 #include <cstdint>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <string>
 #include <vector>
 
 #include "common/error.hpp"
 #include "common/mat_io.hpp"
+#include "tests/support/scratch.hpp"
 
 namespace hale {
 namespace {
@@ -37,7 +36,7 @@ std::string fixture(const std::string& name) {
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("hale_mat_reader_" + name);
+  const fs::path d = hale::testing::scratch_root() / ("hale_mat_reader_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -152,31 +151,61 @@ TEST(MatReader, ReadsDoublesAndStringsWrittenByMatio) {
   EXPECT_EQ(c.strings.size(), 2u);
 }
 
-TEST(MatReader, IntegerVariableWrittenByMatioIsAnInputErrorNamingIt) {
+// Integer classes are read as doubles (exactly), up to 2^53; one beyond is refused naming it; a
+// logical array is not read, and a reader that needs it is told what it is.
+TEST(MatReader, IntegerVariablesWrittenByMatioAreReadExactlyUpTo2To53) {
   const fs::path p = fresh_dir("matio_int") / "m.mat";
   {
     MatioFile f(p);
     ASSERT_TRUE(f.ok());
     double t[2] = {0.0, 1.0};
     std::int64_t nw = 2;
-    std::size_t d_row[2] = {1, 2}, d1[2] = {1, 1};
+    std::int64_t big[2] = {-(std::int64_t{1} << 53), std::int64_t{1} << 53};
+    std::uint8_t flags[3] = {1, 0, 1};
+    float half = 0.5F;
+    std::size_t d_row[2] = {1, 2}, d1[2] = {1, 1}, d3[2] = {1, 3};
     f.write(Mat_VarCreate("t", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, d_row, t, 0));
-    f.write(Mat_VarCreate("nw", MAT_C_INT64, MAT_T_INT64, 2, d1, &nw, 0));
+    f.write(Mat_VarCreate("nw", MAT_C_INT64, MAT_T_INT64, 2, d1, &nw, 0), MAT_COMPRESSION_ZLIB);
+    f.write(Mat_VarCreate("big", MAT_C_INT64, MAT_T_INT64, 2, d_row, big, 0));
+    f.write(Mat_VarCreate("half", MAT_C_SINGLE, MAT_T_SINGLE, 2, d1, &half, 0));
+    f.write(Mat_VarCreate("on", MAT_C_UINT8, MAT_T_UINT8, 2, d3, flags, MAT_F_LOGICAL));
   }
-  const std::string what = refusal(p.string(), "nw");
-  EXPECT_NE(what.find("another class"), std::string::npos) << what;
+  const MatContents c = read_mat_file(p.string());
+  EXPECT_EQ(c.arrays.at("nw").values, std::vector<double>{2.0});
+  EXPECT_EQ(c.arrays.at("big").values,
+            (std::vector<double>{-9007199254740992.0, 9007199254740992.0}));
+  EXPECT_EQ(c.arrays.at("half").values, std::vector<double>{0.5});
+  EXPECT_EQ(c.arrays.at("t").values, (std::vector<double>{0.0, 1.0}));
+  EXPECT_FALSE(c.has_array("on"));
+  EXPECT_EQ(c.skipped.at("on"), "a logical array");
+  try {
+    (void)c.array("on", p.string());
+    ADD_FAILURE() << "a logical array was returned as numbers";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              p.string() + ": variable 'on': got 'a logical array', expected a real numeric array");
+  }
+
+  const fs::path q = fresh_dir("matio_int_big") / "m.mat";
+  {
+    MatioFile f(q);
+    ASSERT_TRUE(f.ok());
+    std::int64_t beyond = (std::int64_t{1} << 53) + 1;
+    std::size_t d1[2] = {1, 1};
+    f.write(Mat_VarCreate("n", MAT_C_INT64, MAT_T_INT64, 2, d1, &beyond, 0));
+  }
+  const std::string what = refusal(q.string(), "variable 'n'");
+  EXPECT_NE(what.find("2^53"), std::string::npos) << what;
 }
 
-// A cell of strings that matio (1.5.23) writes zlib-compressed is refused as corrupt ("compressed
-// data that is not one array"), while matio itself and SciPy read it. Inside the compressed
-// stream matio declares each cell element 8 bytes longer than it writes (64 declared, 56 written:
-// flags 16, dimensions 16, the 8-byte tag of an empty name, the characters 16), so for two cells
-// the array's tag declares 192 bytes and the stream inflates to a tag and 176 (the same cell
-// written uncompressed is consistent and read, above). The reader checks every declared size
-// against the bytes and refuses the variable. hale writes its own cells uncompressed, so its
-// files are not affected; files from matio-based tools that compress are. Enable when the reader
-// accepts this (for instance by tolerating cell elements that declare more than they hold inside
-// a compressed variable, as matio and SciPy do).
+// A cell of strings that matio (1.5.23) writes zlib-compressed: inside the compressed stream
+// matio declares each cell element 8 bytes longer than it writes (64 declared, 56 written: flags
+// 16, dimensions 16, the 8-byte tag of an empty name, the characters 16), so for two cells the
+// array's tag declares 192 bytes and the stream inflates to a tag and 176. The scanner takes a
+// compressed cell's extent from its parts and accepts it; matio's own reader then returns the
+// second cell as something other than text ("names{2}: not a char array"), since it steps by
+// the declared size. Enable when the reader decodes cells itself instead of through matio. hale
+// writes its own cells uncompressed, so its files are not affected.
 TEST(MatReader, DISABLED_ReadsACompressedCellOfStringsWrittenByMatio) {
   const fs::path p = fresh_dir("matio_cell") / "m.mat";
   {
@@ -255,22 +284,8 @@ TEST(MatReader, DoublesAndStringsWrittenByScipyRoundTripExactly) {
   }
 }
 
-// Current behaviour: SciPy's int64 for a Python integer is refused, naming the variable.
-TEST(MatReader, ScipyInt64ScalarIsAnInputErrorToday) {
-  const std::string what = refusal(fixture("scipy_int64_count.mat"), "nw");
-  EXPECT_NE(what.find("another class"), std::string::npos) << what;
-}
-
-// Current behaviour: extra double and string variables are read along; the first variable of
-// another class (here the struct `meta`, before the int32 `flags`) refuses the whole file.
-TEST(MatReader, ScipyExtraStructVariableIsAnInputErrorToday) {
-  const std::string what = refusal(fixture("scipy_extra_variables.mat"), "meta");
-  EXPECT_NE(what.find("another class"), std::string::npos) << what;
-}
-
-// Future behaviour (the issue: accept integer scalars where a count is expected). Enable when
-// read_mat_file accepts an integer scalar: today it throws the InputError asserted above.
-TEST(MatReader, DISABLED_ScipyInt64CountScalarIsAccepted) {
+// SciPy saves a Python integer as int64: read as a double.
+TEST(MatReader, ScipyInt64CountScalarIsAccepted) {
   MatContents c;
   ASSERT_NO_THROW(c = read_mat_file(fixture("scipy_int64_count.mat")));
   expect_scipy_system(c);
@@ -279,14 +294,16 @@ TEST(MatReader, DISABLED_ScipyInt64CountScalarIsAccepted) {
   EXPECT_EQ(c.arrays.at("nv").values, std::vector<double>{1.0});
 }
 
-// Future behaviour (the issue: ignore variables that are not read). Enable when a variable of an
-// unsupported class no longer refuses the file: today it throws the InputError asserted above.
-TEST(MatReader, DISABLED_ScipyExtraVariablesAreIgnored) {
+// Variables that are not read (SciPy writes a dict as a struct) do not refuse the file; they are
+// listed with what they are, and the int32 array is read as numbers.
+TEST(MatReader, ScipyExtraVariablesAreIgnored) {
   MatContents c;
   ASSERT_NO_THROW(c = read_mat_file(fixture("scipy_extra_variables.mat")));
   expect_scipy_system(c);
   EXPECT_EQ(c.arrays.at("scale").values, std::vector<double>{2.5});
   EXPECT_EQ(c.strings.at("note"), std::vector<std::string>{"generated by scipy"});
+  EXPECT_EQ(c.arrays.at("flags").values, (std::vector<double>{1.0, 0.0, 1.0}));
+  EXPECT_EQ(c.skipped, (std::map<std::string, std::string>{{"meta", "a struct"}}));
 }
 
 }  // namespace

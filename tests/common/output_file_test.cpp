@@ -10,13 +10,14 @@
 #include "common/csv.hpp"
 #include "common/error.hpp"
 #include "common/mat_io.hpp"
+#include "tests/support/scratch.hpp"
 
 namespace hale {
 namespace {
 namespace fs = std::filesystem;
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("hale_output_" + name);
+  const fs::path d = hale::testing::scratch_root() / ("hale_output_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

@@ -9,12 +9,13 @@
 #include <fstream>
 
 #include "common/error.hpp"
+#include "tests/support/scratch.hpp"
 
 namespace hale::fcs {
 namespace {
 
 std::string write_temp(const std::string& name, const std::string& text) {
-  const auto path = (std::filesystem::temp_directory_path() / ("hale_fcs_" + name)).string();
+  const auto path = (hale::testing::scratch_root() / ("hale_fcs_" + name)).string();
   std::ofstream(path) << text;
   return path;
 }

@@ -22,11 +22,15 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <functional>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <vector>
+
+#include "common/interrupt.hpp"
 
 namespace hale::iqc {
 namespace {
@@ -400,6 +404,41 @@ TEST(CompassPolish, SameResultForAnyThreadCount) {
     EXPECT_EQ(one.best_value, t.best_value) << threads << " threads";
     EXPECT_EQ(one.generations, t.generations) << threads << " threads";
   }
+}
+
+// Ctrl-C (common/interrupt.hpp): both searches end at their next check once the flag is raised,
+// with the best point found so far; the objective raises SIGINT itself at its 60th evaluation.
+TEST(Lshade, BothSearchesStopSoonAfterCtrlC) {
+  const auto f = shifted_sphere({0.5, -0.5, 0.25});
+  // A guard per search: after a first Ctrl-C the handler gives the next one its default action.
+  std::optional<InterruptGuard> guard;
+  guard.emplace();
+  InterruptGuard::reset();
+  std::atomic<long> evaluated{0};
+  const Function raising = [&](const Point& x) {
+    if (evaluated.fetch_add(1) + 1 == 60) std::raise(SIGINT);
+    return f(x);
+  };
+  const LshadeResult g = lshade_minimize(lazy(raising), box(3, -2.0, 2.0), full_budget(20000, 5));
+  EXPECT_TRUE(interrupt_requested());
+  // The initial population (NP_init = 18 D = 54) and the generation the signal came in, of the
+  // 20000 evaluations of the budget.
+  EXPECT_LE(g.evaluations, 2 * 54) << "L-SHADE did not stop at Ctrl-C";
+  EXPECT_EQ(g.best_value, f(g.best_x));
+
+  PolishOptions o;
+  o.max_iterations = 200;
+  o.threads = 1;
+  guard.reset();
+  guard.emplace();
+  InterruptGuard::reset();
+  evaluated = 59;  // the polish's first evaluation raises the signal
+  const LshadeResult p = compass_polish(polish_objective(raising), box(3, -2.0, 2.0),
+                                        start_at(f, {-1.5, 1.5, 1.0}), o);
+  EXPECT_TRUE(interrupt_requested());
+  EXPECT_LE(p.generations, 1) << "the polish did not stop at Ctrl-C";
+  EXPECT_EQ(p.best_value, f(p.best_x));
+  InterruptGuard::reset();
 }
 
 }  // namespace

@@ -110,7 +110,7 @@ TEST(ProblemFile, BadSystemFiles) {
     read_system_file(dir + "bad_dims.mat");
     FAIL() << "dimension mismatch accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("key 'B'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("variable 'B'"), std::string::npos) << e.what();
   }
   m.arrays["B"] = MatArray::from_matrix(Eigen::MatrixXd::Ones(2, 1));
   m.arrays["A"].values[3] = std::nan("");

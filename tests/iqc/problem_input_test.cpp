@@ -225,6 +225,32 @@ TEST(ProblemInput, OverridesAreCheckedLikeTheFile) {
             std::string::npos);
 }
 
+// Keys with documented defaults can be set although the file leaves out their section (the docs'
+// own `--set optimizer.seed=2`); a key no section has is still refused naming it, and keys
+// outside those sections are never created.
+TEST(ProblemInput, OverridesSetDocumentedKeysTheFileLeavesOut) {
+  const std::string dir = temp_dir();
+  write_system_file(dir + "small.mat", small_system());
+  write_text(dir + "p.yaml", ProblemText().text());
+  const AnalysisProblem p = load_problem(dir + "p.yaml", {{"optimizer.seed", "2"},
+                                                          {"riccati.max_steps", "1234"},
+                                                          {"metric", "l2_to_l2"},
+                                                          {"worst_case.samples", "11"}})
+                                .problem;
+  EXPECT_EQ(p.settings.optimizer.seed, 2u);
+  EXPECT_EQ(p.settings.rde.ode.max_steps, 1234);
+  EXPECT_EQ(p.metric, Metric::kL2ToL2);
+  EXPECT_EQ(p.settings.worst_case_samples, 11);
+  const ProblemText plain;
+  std::string msg = load_error(dir, plain.text(), {{"optimizer.sed", "2"}});
+  EXPECT_NE(msg.find("key 'optimizer.sed'"), std::string::npos) << msg;
+  msg = load_error(dir, plain.text(), {{"channels.nx", "2"}});
+  EXPECT_NE(msg.find("key 'channels.nx'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("an existing key"), std::string::npos) << msg;
+  msg = load_error(dir, plain.text(), {{"optimizer.seed", "-1"}});
+  EXPECT_NE(msg.find("key 'optimizer.seed'"), std::string::npos) << msg;
+}
+
 // The horizon of an LTI system is not bounded by a grid: its times and length are.
 TEST(ProblemInput, HorizonTimesAndLengthAreBounded) {
   const std::string dir = temp_dir();
@@ -377,7 +403,7 @@ TEST(SystemFile, InflatedDimensionsAreRejectedBeforeAllocating) {
   put_u32(inflated, a.at + 40, 100000000);
   write_text(dir + "inflated.mat", inflated);
   std::string msg = read_error(dir + "inflated.mat");
-  EXPECT_NE(msg.find("key 'A'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("variable 'A'"), std::string::npos) << msg;
   EXPECT_NE(msg.find("2x2x100000000"), std::string::npos) << msg;
   EXPECT_NE(msg.find("corrupt"), std::string::npos) << msg;
 
@@ -388,7 +414,7 @@ TEST(SystemFile, InflatedDimensionsAreRejectedBeforeAllocating) {
   EXPECT_EQ(z.samples()[2].A, small_system().samples()[2].A);
   write_text(dir + "inflated_z.mat", compressed(inflated));
   msg = read_error(dir + "inflated_z.mat");
-  EXPECT_NE(msg.find("key 'A'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("variable 'A'"), std::string::npos) << msg;
   EXPECT_NE(msg.find("corrupt"), std::string::npos) << msg;
   write_text(dir + "cut_z.mat", z_bytes.substr(0, z_bytes.size() - 3));
   EXPECT_NE(read_error(dir + "cut_z.mat").find("truncated"), std::string::npos);
@@ -437,7 +463,7 @@ TEST(SystemFile, EntriesBeyondTheLimitAreRejected) {
     FAIL() << "2^25 + 1 entries accepted";
   } catch (const InputError& e) {
     const std::string msg = e.what();
-    EXPECT_NE(msg.find("key 'A'"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("variable 'A'"), std::string::npos) << msg;
     EXPECT_NE(msg.find("at most " + std::to_string(kMaxMatEntries)), std::string::npos) << msg;
   }
 }
@@ -450,7 +476,7 @@ TEST(SystemFile, RepeatedVariablesAreRejected) {
   const MatElement a = element_named(bytes, "A");
   write_text(dir + "twice.mat", bytes + bytes.substr(a.at, 8 + a.size));
   const std::string msg = read_error(dir + "twice.mat");
-  EXPECT_NE(msg.find("key 'A'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("variable 'A'"), std::string::npos) << msg;
   EXPECT_NE(msg.find("a second variable"), std::string::npos) << msg;
 }
 
@@ -464,7 +490,7 @@ TEST(SystemFile, HugeFiniteEntriesAreRejected) {
   for (auto& k : s) k.A *= 1e300;
   write_system_file(dir + "scaled.mat", LtvSystem(scaled.time_s(), s));
   std::string msg = read_error(dir + "scaled.mat");
-  EXPECT_NE(msg.find("key 'A entry 2 = A(2,1,1)'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("variable 'A entry 2 = A(2,1,1)'"), std::string::npos) << msg;
   EXPECT_NE(msg.find("-4e+300"), std::string::npos) << msg;
   EXPECT_NE(msg.find("at most 1e+12"), std::string::npos) << msg;
 
@@ -478,7 +504,7 @@ TEST(SystemFile, HugeFiniteEntriesAreRejected) {
   std::memcpy(bytes.data() + one, &huge, 8);
   write_text(dir + "flipped.mat", bytes);
   msg = read_error(dir + "flipped.mat");
-  EXPECT_NE(msg.find("key 'B entry"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("variable 'B entry"), std::string::npos) << msg;
   EXPECT_NE(msg.find("1e+200"), std::string::npos) << msg;
 
   // The limit itself is a valid entry; the grid times have a limit of their own.
@@ -490,7 +516,7 @@ TEST(SystemFile, HugeFiniteEntriesAreRejected) {
   write_system_file(dir + "over.mat", LtvSystem(small_system().time_s(), edge));
   EXPECT_NE(read_error(dir + "over.mat").find("B entry 4 = B(2,2,1)"), std::string::npos);
   write_system_file(dir + "late.mat", LtvSystem({0.0, 1.0, 1e300}, small_system().samples()));
-  EXPECT_NE(read_error(dir + "late.mat").find("key 't(3)'"), std::string::npos);
+  EXPECT_NE(read_error(dir + "late.mat").find("variable 't(3)'"), std::string::npos);
 }
 
 // 2-D matrices are repeated at every grid time: a long grid with one 3-D matrix could ask for far
@@ -511,7 +537,7 @@ TEST(SystemFile, SampleMemoryIsBounded) {
   m.arrays["D"] = MatArray::from_matrix(Eigen::MatrixXd::Zero(20, 20));
   write_mat_file(dir + "long.mat", m);
   const std::string msg = read_error(dir + "long.mat");
-  EXPECT_NE(msg.find("key 't'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("variable 't'"), std::string::npos) << msg;
   EXPECT_NE(msg.find("100000 grid times"), std::string::npos) << msg;
 }
 
@@ -524,7 +550,7 @@ TEST(SystemFile, ChannelCountsAreBounded) {
                            Eigen::MatrixXd::Ones(2, 1), Eigen::MatrixXd::Zero(2, inputs)});
   };
   write_system_file(dir + "wide.mat", system(kMaxChannels + 1));
-  EXPECT_NE(read_error(dir + "wide.mat").find("key 'B'"), std::string::npos);
+  EXPECT_NE(read_error(dir + "wide.mat").find("variable 'B'"), std::string::npos);
   write_system_file(dir + "small.mat", system(kMaxChannels));
   ProblemText p;
   p.extra = "worst_case: {samples: 100000}\n";  // x 999 disturbances: 1e8 values
@@ -620,8 +646,8 @@ TEST(RiccatiLimits, SearchStopsAtTheStepLimit) {
 TEST(RiccatiLimits, GramianIntegrationIsBoundedToo) {
   Eigen::MatrixXd A(2, 2);
   A << -0.01, 1e6, -1e6, -0.01;
-  const LtvSystem G = LtvSystem::lti({A, Eigen::MatrixXd::Ones(2, 1), Eigen::MatrixXd::Ones(1, 2),
-                                      Eigen::MatrixXd::Zero(1, 1)});
+  const LtvSystem G = LtvSystem::lti(
+      {A, Eigen::MatrixXd::Ones(2, 1), Eigen::MatrixXd::Ones(1, 2), Eigen::MatrixXd::Zero(1, 1)});
   MatrixOdeOptions opt;
   opt.max_steps = 2000;
   const GramianResult r = controllability_gramian(G, {0, 1, 0, 1}, {0.0, 10.0}, opt);

@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <csignal>
 
+#include "common/interrupt.hpp"
 #include "iqc/analysis.hpp"
 #include "iqc/gramian.hpp"
 #include "iqc/multiplier.hpp"
@@ -319,6 +321,26 @@ TEST(RobustBound, LargeBoundIsInfeasibleWithReason) {
   const AnalysisResult r = analyse(problem(20.0));
   EXPECT_FALSE(r.feasible);
   EXPECT_FALSE(r.reason.empty());
+}
+
+}  // namespace
+}  // namespace hale::iqc
+
+namespace hale::iqc {
+namespace {
+
+// An analysis stopped by Ctrl-C is no bound: infeasible with the reason "interrupted" (that the
+// searches themselves stop at the signal is Lshade.BothSearchesStopSoonAfterCtrlC).
+TEST(RobustBound, CtrlCGivesNoBoundButTheReason) {
+  const InterruptGuard guard;
+  InterruptGuard::reset();
+  std::raise(SIGINT);
+  const AnalysisResult r = analyse(problem(0.5));
+  EXPECT_FALSE(r.feasible);
+  EXPECT_EQ(r.reason, "interrupted");
+  EXPECT_EQ(r.riccati_solves, 0);
+  InterruptGuard::reset();
+  EXPECT_TRUE(analyse(problem(0.5)).feasible);
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include "iqc/problem_file.hpp"
 #include "linearize/analysis_loop.hpp"
 #include "linearize/ltv_model.hpp"
+#include "tests/support/scratch.hpp"
 
 namespace {
 
@@ -34,7 +35,7 @@ std::string hale_exe() {
 CliRun run(const std::string& args) {
   CliRun r;
   // One file per test process: ctest runs the tests of this file concurrently.
-  const std::string err_file = (std::filesystem::temp_directory_path() /
+  const std::string err_file = (hale::testing::scratch_root() /
                                 ("hale_linearize_cli." + std::to_string(getpid()) + ".err"))
                                    .string();
   FILE* pipe = popen((hale_exe() + " " + args + " 2>" + err_file).c_str(), "r");
@@ -49,7 +50,7 @@ CliRun run(const std::string& args) {
 }
 
 std::string temp(const std::string& name) {
-  const auto p = std::filesystem::temp_directory_path() / ("hale_linearize_" + name);
+  const auto p = hale::testing::scratch_root() / ("hale_linearize_" + name);
   std::filesystem::remove_all(p);
   return p.string();
 }

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "common/error.hpp"
+#include "tests/support/scratch.hpp"
 
 namespace hale::linearize {
 namespace {
@@ -257,7 +258,7 @@ TEST(FlutterGoland, NearZeroAirspeedOnlyTheApparentMassRemains) {
 std::string expect_input_error(const Overrides& overrides, const std::string& appended = "") {
   std::string path = kGolandFile;
   if (!appended.empty()) {
-    const std::filesystem::path dir = std::filesystem::temp_directory_path() / "hale-flutter-test";
+    const std::filesystem::path dir = hale::testing::scratch_root() / "hale-flutter-test";
     std::filesystem::create_directories(dir);
     path = (dir / "bad-wing.yaml").string();
     std::ifstream in(kGolandFile);

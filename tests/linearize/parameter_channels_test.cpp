@@ -19,6 +19,7 @@
 #include "linearize/takeoff_analysis.hpp"
 #include "linearize_test_support.hpp"
 #include "sim/scenario.hpp"
+#include "tests/support/scratch.hpp"
 
 namespace hale::linearize {
 namespace {
@@ -105,7 +106,7 @@ TEST(ParameterChannels, ClosedLftIsTheLinearisationWithTheFactorAlongTheSameTraj
 
 TEST(ParameterChannels, AnUnboundedDispersionOrAnUncoveredFactorIsBadInput) {
   const sim::Scenario sc = sim::load_scenario(kScenario);
-  const std::string dir = (std::filesystem::temp_directory_path() / "hale_parameter_channels").string();
+  const std::string dir = (hale::testing::scratch_root() / "hale_parameter_channels").string();
   std::filesystem::create_directories(dir);
   const auto write = [&](const std::string& name, const std::string& dispersion) {
     const std::string path = dir + "/" + name;

@@ -18,6 +18,7 @@
 #include "linearize_test_support.hpp"
 #include "models/gust.hpp"
 #include "sim/scenario.hpp"
+#include "tests/support/scratch.hpp"
 
 namespace hale::linearize {
 namespace {
@@ -50,7 +51,7 @@ TEST(TakeoffAnalysis, ProblemFileLoadsAndItsNominalGainIsTheGramianValue) {
   const TakeoffAnalysis& a = analysis(&s);
   ASSERT_TRUE(a.ok) << a.reason;
   EXPECT_EQ(a.reduced.models.front().nx(), kAnalysisOrder);
-  const auto dir = std::filesystem::temp_directory_path() / "hale_linearize_problem";
+  const auto dir = hale::testing::scratch_root() / "hale_linearize_problem";
   std::filesystem::remove_all(dir);
   write_takeoff_analysis(a, s, dir.string());
   const iqc::LoadedProblem lp = iqc::load_problem((dir / "problem.yaml").string());
@@ -84,7 +85,7 @@ TEST(TakeoffAnalysis, UnreducedBoundAgreesWithTheReducedOne) {
     s.wind.campaign_file = campaign_for_scenario(takeoff_file());
     const TakeoffAnalysis a = analyse_takeoff(sim::load_scenario(takeoff_file()), s);
     EXPECT_TRUE(a.ok) << a.reason;
-    const auto dir = std::filesystem::temp_directory_path() / name;
+    const auto dir = hale::testing::scratch_root() / name;
     std::filesystem::remove_all(dir);
     write_takeoff_analysis(a, s, dir.string());
     iqc::AnalysisProblem p = iqc::load_problem((dir / "problem.yaml").string()).problem;

@@ -21,6 +21,7 @@
 #include "models/gust.hpp"
 #include "models/structure_definition.hpp"
 #include "models/turbulence.hpp"
+#include "tests/support/scratch.hpp"
 
 namespace hale::models {
 namespace {
@@ -267,7 +268,7 @@ CliRun run_hale(const std::string& args) {
 
 // A 0.1 s run of the trim-hold scenario flown with the shipped laws, with the overrides.
 CliRun short_run(const Overrides& overrides) {
-  const auto out = std::filesystem::temp_directory_path() / "hale_input_ranges_test";
+  const auto out = hale::testing::scratch_root() / "hale_input_ranges_test";
   std::filesystem::remove_all(out);
   std::string args = "sim --scenario " + source_path("data/scenarios/trim-hold.yaml") +
                      " --out " + out.string() +

@@ -13,6 +13,7 @@
 #include "common/error.hpp"
 #include "models/atmosphere.hpp"
 #include "rk4.hpp"
+#include "tests/support/scratch.hpp"
 
 namespace hale::models {
 namespace {
@@ -28,7 +29,7 @@ PropulsionParams shipped() {
 class PropulsionInput : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
+    dir_ = hale::testing::scratch_root() /
            ("hale_propulsion_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
             "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::create_directories(dir_);

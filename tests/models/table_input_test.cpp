@@ -12,6 +12,7 @@
 #include "models/airfoil_polar.hpp"
 #include "models/propulsion.hpp"
 #include "models/wind_series.hpp"
+#include "tests/support/scratch.hpp"
 
 namespace hale::models {
 namespace {
@@ -28,7 +29,7 @@ std::string shipped(const std::string& relative) {
 class TableInput : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
+    dir_ = hale::testing::scratch_root() /
            ("hale_tables_" +
             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::create_directories(dir_);

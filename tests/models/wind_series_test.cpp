@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "common/error.hpp"
+#include "tests/support/scratch.hpp"
 
 namespace hale::models {
 namespace {
@@ -13,7 +14,7 @@ namespace {
 class WindSeriesFile : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
+    dir_ = hale::testing::scratch_root() /
            ("hale_wind_" +
             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     std::filesystem::create_directories(dir_);

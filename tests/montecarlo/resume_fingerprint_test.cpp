@@ -20,6 +20,7 @@
 #include "montecarlo/journal.hpp"
 #include "tests/cli/cli_runner.hpp"
 #include "tests/montecarlo/synthetic_takeoff.hpp"
+#include "tests/support/scratch.hpp"
 
 namespace hale::mc {
 namespace {
@@ -46,7 +47,7 @@ std::string replaced(const std::string& text, const std::string& from, const std
 }
 
 std::string fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("hale_resume_fingerprint_" + name);
+  const fs::path dir = hale::testing::scratch_root() / ("hale_resume_fingerprint_" + name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir.string();

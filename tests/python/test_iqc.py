@@ -69,6 +69,23 @@ def test_problem_file_and_bound(hale_module, hale_exe, cli_result):
     same_record(hale_module.iqc(problem=d / "problem.yaml", system=SYSTEM, bound=0.1), cli)
 
 
+def test_nominal_equals_hale_iqc_nominal(hale_module, hale_exe, cli_result):
+    d, robust = cli_result
+    # SciPy writes a Python integer as int64: an extra count variable in the system file is read.
+    scipy.io.savemat(d / "system_counts.mat", {"t": T[None, :], "A": A.transpose(1, 2, 0), "B": B.transpose(1, 2, 0),
+                                               "C": C.transpose(1, 2, 0), "D": D.transpose(1, 2, 0), "nw": 1,
+                                               "meta": {"by": "scipy"}})
+    (d / "counts.yaml").write_text(json.dumps({**PROBLEM, "system": "system_counts.mat"}) + "\n")
+    cli = json.loads(run_cli(hale_exe, "iqc", "--problem", d / "counts.yaml", "--nominal", "--json").stdout)
+    r = hale_module.iqc(problem=d / "counts.yaml", nominal=True)
+    same_record(r, cli)
+    # Delta = 0: the nominal gain, below the robust bound of the same system.
+    assert r["feasible"] and r["gamma"] == pytest.approx(robust["nominal_gamma"], rel=1e-4)
+    assert r["gamma"] < robust["gamma"]
+    with pytest.raises(hale_module.InputError, match="nominal"):
+        hale_module.iqc(problem=d / "counts.yaml", nominal=True, bound=0.1)
+
+
 def test_read_system(hale_module, cli_result):
     d, _ = cli_result
     s = hale_module.read_system(d / "system.mat")

@@ -18,6 +18,7 @@
 #include "sim/scenario.hpp"
 #include "sim/simulation.hpp"
 #include "test_aircraft.hpp"
+#include "tests/support/scratch.hpp"
 
 namespace hale::sim {
 namespace {
@@ -136,7 +137,7 @@ std::string takeoff_with(const std::string& name, const std::string& extra) {
   for (std::size_t at = yaml.find("../hale/"); at != std::string::npos;
        at = yaml.find("../hale/", at))
     yaml.replace(at, 8, testing::source_path("data/hale/"));
-  const auto dir = std::filesystem::temp_directory_path() / "hale_elevator_disk";
+  const auto dir = hale::testing::scratch_root() / "hale_elevator_disk";
   std::filesystem::create_directories(dir);
   const std::string path = (dir / name).string();
   std::ofstream(path) << yaml << "\n" << extra << "\n";

@@ -17,6 +17,7 @@
 #include "common/yaml_access.hpp"
 #include "sim/scenario.hpp"
 #include "test_aircraft.hpp"
+#include "tests/support/scratch.hpp"
 
 namespace hale::sim {
 namespace {
@@ -64,7 +65,7 @@ std::string named_key(const std::string& path) {
 
 // The shipped data folders copied, so that a file can be changed without touching the source.
 fs::path copy_of_shipped_data() {
-  const fs::path root = fs::temp_directory_path() / "hale_input_mutation";
+  const fs::path root = hale::testing::scratch_root() / "hale_input_mutation";
   fs::remove_all(root);
   fs::create_directories(root);
   for (const char* folder : {"hale", "scenarios"})

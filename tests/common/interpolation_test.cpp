@@ -1,4 +1,4 @@
-// The monotone piecewise-cubic Hermite interpolant of models/interpolation.hpp (pchip_slopes with
+// The monotone piecewise-cubic Hermite interpolant of common/interpolation.hpp (pchip_slopes with
 // hermite / hermite_slope; used by the airfoil polars) against independent truths:
 // - the knot slopes of small examples computed by hand from Fritsch and Butland's weighted
 //   harmonic mean, d_i = (w1 + w2) / (w1 / delta_{i-1} + w2 / delta_i) with
@@ -15,10 +15,15 @@
 //   between rising ones), where every slope is zero and each rising segment is the monotone
 //   cubic y_i + (y_{i+1} - y_i)(3 t^2 - 2 t^3) exactly, and (c) its end slopes are exact for a
 //   quadratic (its interior slopes are not: 1.96875 against 2 in the example below);
+// - the interval location and linear blend every table of the project uses: the segment of a
+//   query found against a linear scan, end values held exactly (lerp is exact at w = 0 and 1),
+//   the last knot at or below a query at knots, between them and outside;
 // - monotone data give a monotone interpolant: a dense check between the knots, each cell inside
 //   [y_i, y_{i+1}], and the Fritsch-Carlson sufficient condition 0 <= d / delta <= 3 at both ends
 //   of every cell; the interpolant is C1 and hermite_slope is the derivative of hermite (central
 //   differences).
+#include "common/interpolation.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -26,9 +31,8 @@
 #include <vector>
 
 #include "common/random.hpp"
-#include "models/interpolation.hpp"
 
-namespace hale::models {
+namespace hale {
 namespace {
 
 constexpr double kSlopeRelTol = 1e-14;  // hand formula against the code: a few roundings
@@ -164,5 +168,41 @@ TEST(Pchip, MonotoneDataGiveAMonotoneC1Interpolant) {
   }
 }
 
+// The segment of every query against a plain scan (the first knot above the query, the segment
+// before it, end segments outside), and the values held exactly at and beyond the ends.
+TEST(TableLookup, LocateAgreesWithAScanAndHoldsTheEndsExactly) {
+  const std::vector<double> xs = {-1.0, 0.0, 0.5, 2.0, 7.25};
+  const std::vector<double> ys = {0.1, -3.0, 1.0 / 3.0, 2.0, 1e-300};
+  for (double x = -3.0; x <= 9.0; x += 0.0625) {
+    std::size_t i = 0;
+    while (i + 2 < xs.size() && x >= xs[i + 1]) ++i;  // the scan
+    const Segment s = locate(xs, x);
+    EXPECT_EQ(s.index, i) << x;
+    EXPECT_DOUBLE_EQ(s.weight, (x - xs[i]) / (xs[i + 1] - xs[i])) << x;
+    const Segment c = locate_clamped(xs, x);
+    EXPECT_EQ(c.index, i);
+    EXPECT_GE(c.weight, 0.0);
+    EXPECT_LE(c.weight, 1.0);
+  }
+  EXPECT_EQ(interpolate(ys, locate_clamped(xs, -5.0)), ys.front());
+  EXPECT_EQ(interpolate(ys, locate_clamped(xs, 100.0)), ys.back());
+  for (std::size_t k = 0; k < xs.size(); ++k)  // at every knot, the knot's value exactly
+    EXPECT_EQ(interpolate(ys, locate_clamped(xs, xs[k])), ys[k]) << k;
+  EXPECT_EQ(lerp(2.0, 5.0, 0.0), 2.0);
+  EXPECT_EQ(lerp(1.0 / 3.0, 0.1, 1.0), 0.1);
+  EXPECT_EQ(lerp(2.0, 6.0, 0.25), 3.0);
+}
+
+TEST(TableLookup, LastKnotAtOrBelow) {
+  const std::vector<double> xs = {0.0, 1.0, 2.5};
+  EXPECT_EQ(last_at_or_below(xs, -1.0), 0u);
+  EXPECT_EQ(last_at_or_below(xs, 0.0), 0u);
+  EXPECT_EQ(last_at_or_below(xs, 0.999), 0u);
+  EXPECT_EQ(last_at_or_below(xs, 1.0), 1u);
+  EXPECT_EQ(last_at_or_below(xs, 2.5), 2u);
+  EXPECT_EQ(last_at_or_below(xs, 9.0), 2u);
+  EXPECT_EQ(last_at_or_below(std::vector<double>{4.0}, 9.0), 0u);
+}
+
 }  // namespace
-}  // namespace hale::models
+}  // namespace hale

@@ -1,5 +1,7 @@
 #pragma once
-// 1-D table lookup shared by the component models. The per-call functions allocate nothing and
+// 1-D table lookup, the one implementation of the project: where a query lies in a table
+// (locate, locate_clamped, last_at_or_below), linear interpolation (lerp, interpolate) and the
+// monotone cubic Hermite (pchip_slopes, hermite). The per-call functions allocate nothing and
 // never throw; tables are checked once, when they are loaded, with require_strictly_increasing().
 #include <algorithm>
 #include <cassert>
@@ -11,7 +13,7 @@
 
 #include "common/error.hpp"
 
-namespace hale::models {
+namespace hale {
 
 // Where a query lies in a table: between xs[index] and xs[index + 1], at `weight` along that
 // segment (0 at xs[index], 1 at xs[index + 1]). Outside the table the end segment is used and the
@@ -37,9 +39,28 @@ inline Segment locate_clamped(std::span<const double> xs, double x) noexcept {
   return s;
 }
 
+// The index of the last knot at or below x: 0 below the first, xs.size() - 1 at or above the
+// last (xs non-empty and increasing).
+inline std::size_t last_at_or_below(std::span<const double> xs, double x) noexcept {
+  assert(!xs.empty());
+  const auto above = std::upper_bound(xs.begin(), xs.end(), x);
+  return above == xs.begin() ? 0 : static_cast<std::size_t>(above - xs.begin()) - 1;
+}
+
+// The linear blend (1 - w) a + w b of two values: scalars, or Eigen matrices written into `out`
+// without a temporary. Exact at both ends (w = 0 gives a, w = 1 gives b).
+template <class T>
+[[nodiscard]] inline T lerp(const T& a, const T& b, double w) noexcept {
+  return (1.0 - w) * a + w * b;
+}
+template <class Matrix, class Out>
+inline void lerp_into(const Matrix& a, const Matrix& b, double w, Out& out) {
+  out = (1.0 - w) * a + w * b;
+}
+
 inline double interpolate(std::span<const double> ys, Segment s) noexcept {
   assert(s.index + 1 < ys.size());
-  return ys[s.index] + s.weight * (ys[s.index + 1] - ys[s.index]);
+  return lerp(ys[s.index], ys[s.index + 1], s.weight);
 }
 
 // Node slopes of the monotone piecewise-cubic Hermite interpolant (Fritsch and Carlson 1980, with
@@ -65,8 +86,10 @@ inline std::vector<double> pchip_slopes(std::span<const double> xs, std::span<co
   }
   const auto end_slope = [](double h0, double h1, double d0, double d1) {
     double s = ((2.0 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
-    if (s * d0 <= 0.0) s = 0.0;
-    else if (d0 * d1 <= 0.0 && std::abs(s) > std::abs(3.0 * d0)) s = 3.0 * d0;
+    if (s * d0 <= 0.0)
+      s = 0.0;
+    else if (d0 * d1 <= 0.0 && std::abs(s) > std::abs(3.0 * d0))
+      s = 3.0 * d0;
     return s;
   };
   d[0] = end_slope(h[0], h[1], delta[0], delta[1]);
@@ -84,7 +107,8 @@ inline double hermite_unit(double y0, double y1, double m0, double m1, double t)
 }
 inline double hermite_unit_slope(double y0, double y1, double m0, double m1, double t) noexcept {
   const double t2 = t * t;
-  return (6.0 * t2 - 6.0 * t) * (y0 - y1) + (3.0 * t2 - 4.0 * t + 1.0) * m0 + (3.0 * t2 - 2.0 * t) * m1;
+  return (6.0 * t2 - 6.0 * t) * (y0 - y1) + (3.0 * t2 - 4.0 * t + 1.0) * m0 +
+         (3.0 * t2 - 2.0 * t) * m1;
 }
 
 // Cubic Hermite value on segment s of (xs, ys) with node slopes ds; the weight is clamped to
@@ -125,4 +149,4 @@ inline void require_strictly_increasing(std::span<const double> xs, const std::s
   }
 }
 
-}  // namespace hale::models
+}  // namespace hale
