@@ -37,6 +37,17 @@ std::string group_of(const std::string& name) {
   }
   for (const char* a : {"elevator", "aileron", "rudder"})
     if (s.rfind(a, 0) == 0) return pre + a + " actuator";
+  // The unsteady aerodynamic lags: one group per surface and lag, over the strips
+  // ("wing_strip07_wagner_lag_1_mps" -> "wing wagner_lag_1": one time constant per group).
+  if (const auto strip = s.find("_strip"); strip != std::string::npos && s.size() > strip + 9 &&
+                                          std::isdigit(static_cast<unsigned char>(s[strip + 6])) &&
+                                          std::isdigit(static_cast<unsigned char>(s[strip + 7])) &&
+                                          s[strip + 8] == '_') {
+    std::string lag = s.substr(strip + 9);
+    if (const auto unit = lag.rfind("_mps"); unit != std::string::npos && unit + 4 == lag.size())
+      lag.resize(unit);
+    return pre + s.substr(0, strip) + " " + lag;
+  }
   if (s.rfind("sensor_", 0) == 0) {
     const auto f = s.find("_filtered");
     return pre + s.substr(7, f - 7) + " sensor filter";

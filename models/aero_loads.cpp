@@ -1,10 +1,14 @@
 #include "models/aero_loads.hpp"
 
+#include <cassert>
 #include <cmath>
+#include <cstdio>
+
+#include "models/unsteady_aero.hpp"
 
 namespace hale::models {
 
-void AeroWorkspace::resize(std::size_t n_strips) {
+void AeroWorkspace::resize(std::size_t n_strips, Eigen::Index n_lags) {
   strip_force_b.assign(n_strips, Eigen::Vector3d::Zero());
   strip_moment_b.assign(n_strips, Eigen::Vector3d::Zero());
   strip_position_b.assign(n_strips, Eigen::Vector3d::Zero());
@@ -13,6 +17,72 @@ void AeroWorkspace::resize(std::size_t n_strips) {
   strip_motion.setZero(n6);
   strip_rate.setZero(n6);
   strip_load.setZero(n6);
+  lag_input.setZero(n_lags);
+  lag_rate.setZero(n_lags);
+}
+
+Eigen::Index unsteady_state_count(const Aircraft& aircraft) {
+  if (!aircraft.aero.unsteady) return 0;
+  Eigen::Index n = kUnsteadyStripStates * static_cast<Eigen::Index>(aircraft.strips.size());
+  for (const SurfaceInfo& surf : aircraft.surfaces)
+    if (surf.downwash_source >= 0) ++n;
+  return n;
+}
+
+std::vector<std::string> unsteady_state_names(const Aircraft& aircraft) {
+  std::vector<std::string> names;
+  if (!aircraft.aero.unsteady) return names;
+  for (const SurfaceInfo& surf : aircraft.surfaces)
+    for (int j = 0; j < surf.strip_count; ++j) {
+      char number[16];
+      std::snprintf(number, sizeof number, "%02d", j + 1);
+      for (const std::string_view lag : kUnsteadyStripStateNames)
+        names.push_back(surf.name + "_strip" + number + "_" + std::string(lag));
+    }
+  for (const SurfaceInfo& surf : aircraft.surfaces)
+    if (surf.downwash_source >= 0) names.push_back(surf.name + "_downwash_lag_rad");
+  return names;
+}
+
+namespace {
+// The strip's section for the unsteady model: loads referred to the quarter chord (a = -1/2),
+// where the strip's position, its mode shapes and the polar's moment are.
+UnsteadyStripSection unsteady_section(const Strip& strip) noexcept {
+  UnsteadyStripSection section;
+  section.semi_chord_m = 0.5 * strip.chord_m;
+  section.elastic_axis_a = -0.5;
+  return section;
+}
+}  // namespace
+
+Eigen::MatrixXd apparent_mass_per_density(const Aircraft& aircraft) {
+  const int nm = aircraft.n_modes;
+  const Eigen::Index n = 6 + nm;
+  Eigen::MatrixXd mass = Eigen::MatrixXd::Zero(n, n);
+  if (!aircraft.aero.unsteady) return mass;
+  constexpr int kPlungeAccel = 2, kPitchAccel = 4;  // inputs of UnsteadyStripStateSpace
+  for (std::size_t i = 0; i < aircraft.strips.size(); ++i) {
+    const Strip& st = aircraft.strips[i];
+    // Lift (up, along -normal) and nose-up moment per unit span and density, from the plunge
+    // (down) and pitch accelerations: the strip model's own feed-through.
+    const UnsteadyStripStateSpace ss = unsteady_strip_state_space(unsteady_section(st), 1.0, 1.0);
+    Eigen::Matrix2d coupling;
+    coupling << ss.d(0, kPlungeAccel), ss.d(0, kPitchAccel), -ss.d(1, kPlungeAccel), -ss.d(1, kPitchAccel);
+    const double width_m = st.area_m2 / st.chord_m;
+    // Plunge and pitch accelerations of the strip from the generalised accelerations:
+    // h_ddot = normal . (v_dot + omega_dot x r + Phi_t eta_ddot), alpha_ddot = span . (omega_dot + Phi_r eta_ddot).
+    Eigen::Matrix<double, 2, Eigen::Dynamic> motion(2, n);
+    motion.setZero();
+    motion.block<1, 3>(0, 0) = st.normal_b.transpose();
+    motion.block<1, 3>(0, 3) = st.r_b.cross(st.normal_b).transpose();
+    motion.block(0, 6, 1, nm) = st.normal_b.transpose() * st.shape_translation;
+    motion.block<1, 3>(1, 3) = st.span_b.transpose();
+    motion.block(1, 6, 1, nm) = st.span_b.transpose() * st.shape_rotation;
+    // The generalised load of -lift along the normal and the moment along the span is
+    // -motion^T [L; -M]: the mass is motion^T diag(1, -1) D motion, symmetric by reciprocity.
+    mass.noalias() += width_m * motion.transpose() * (coupling * motion);
+  }
+  return 0.5 * (mass + mass.transpose());
 }
 
 double ground_effect_factor(double height_m, double span_m) {
@@ -21,6 +91,9 @@ double ground_effect_factor(double height_m, double span_m) {
 }
 
 namespace {
+constexpr int kUnsteadyLagsWagner = static_cast<int>(kWagnerLags);
+constexpr int kUnsteadyLagsKuessner = static_cast<int>(kKuessnerLags);
+
 // Solves a = phi - kappa * (c_l(a) + dcl) by Newton's method on the polar.
 // The start is the solution for the linear lift curve (exact below stall but for the table's
 // curvature), so attached flow converges in two or three iterations.
@@ -55,6 +128,11 @@ void compute_aero_loads(const Aircraft& aircraft, const AeroState& s,
   std::array<double, kMaxSurfaces> surface_cl{};
   work.strip_motion.noalias() = aircraft.strip_shapes * eta;
   work.strip_rate.noalias() = aircraft.strip_shapes * eta_dot;
+  const bool unsteady = aircraft.aero.unsteady;
+  const bool lagging = unsteady && !s.lags_settled;
+  assert(!unsteady || (s.lags != nullptr && work.lag_rate.size() == unsteady_state_count(aircraft)));
+  Eigen::Index downwash_lag = kUnsteadyStripStates * static_cast<Eigen::Index>(aircraft.strips.size());
+  const double cg_airspeed_mps = (s.v_b - s.wind_cg_b).norm();
   for (std::size_t k = 0; k < aircraft.surfaces.size(); ++k) {
     const SurfaceInfo& surf = aircraft.surfaces[k];
     const AirfoilPolar& polar = aircraft.polars[static_cast<std::size_t>(surf.polar)];
@@ -67,6 +145,13 @@ void compute_aero_loads(const Aircraft& aircraft, const AeroState& s,
                             ? ground_effect_factor(s.cg_height_m, source.span_m)
                             : 1.0;
       downwash = surf.downwash_factor * 2.0 * source.induced_factor * surface_cl[src] * ge;
+      if (unsteady) {
+        // The wake reaches this surface l / V later: a first-order lag of that time constant.
+        const Eigen::Index i = downwash_lag++;
+        work.lag_input(i) = downwash;
+        work.lag_rate(i) = lagging ? cg_airspeed_mps / surf.downwash_lag_distance_m * (downwash - s.lags[i]) : 0.0;
+        if (lagging) downwash = s.lags[i];
+      }
       out.tail_downwash_rad = downwash;
     }
     double cl_q_area = 0.0;
@@ -86,14 +171,19 @@ void compute_aero_loads(const Aircraft& aircraft, const AeroState& s,
       const double w = v.dot(zc);
       const double v2 = u * u + w * w;
       work.strip_position_b[i] = r;
+      const auto lag_row = kUnsteadyStripStates * static_cast<Eigen::Index>(i);
       if (v2 < 1e-8) {
         work.strip_force_b[i].setZero();
         work.strip_moment_b[i].setZero();
         work.strip_load.segment<6>(row).setZero();
+        if (unsteady) {
+          work.lag_input.segment<kUnsteadyStripStates>(lag_row).setZero();
+          work.lag_rate.segment<kUnsteadyStripStates>(lag_row).setZero();
+        }
         continue;
       }
       const double speed = std::sqrt(v2);
-      const double phi = std::atan2(w, u) - downwash;
+      double phi = std::atan2(w, u) - downwash;
       double kappa = surf.induced_factor;
       if (aircraft.aero.ground_effect) {
         const double height = s.cg_height_m - down_e.dot(r);
@@ -102,6 +192,42 @@ void compute_aero_loads(const Aircraft& aircraft, const AeroState& s,
       const double delta =
           st.control == Control::kNone ? 0.0 : st.control_sign * s.controls_rad[static_cast<std::size_t>(st.control)];
       const double dcl = st.dcl_dcontrol * delta;
+      Eigen::Vector3d apparent_force = Eigen::Vector3d::Zero();
+      Eigen::Vector3d apparent_moment = Eigen::Vector3d::Zero();
+      if (unsteady) {
+        // Circulation from the wash at the three-quarter chord (motion, elastic motion, the
+        // control's lift as its equivalent angle) through Wagner's function, and from the gust
+        // met at the leading edge through Kuessner's. The lags shift the angle the polar sees by
+        // their deficit, so settled lags give the quasi-steady angle exactly.
+        const Eigen::Vector3d strip_omega = s.omega_b + work.strip_rate.segment<3>(row + 3);
+        const Eigen::Vector3d v34 = v + strip_omega.cross(-0.5 * st.chord_m * xc);
+        phi = std::atan2(v34.dot(zc), v34.dot(xc)) - downwash;
+        const double gust_c4_mps = s.wind_b != nullptr ? -s.wind_b[i].dot(zc) : 0.0;
+        const double gust_le_mps =
+            s.wind_le_b != nullptr ? -s.wind_le_b[i].dot(zc) : gust_c4_mps;
+        const double wash_mps = speed * (phi + dcl / polar.lift_slope_per_rad()) - gust_c4_mps;
+        UnsteadyStripInput in;
+        in.airspeed_mps = speed;
+        in.density_kgpm3 = s.density_kgpm3;
+        in.wash_34_mps = wash_mps;
+        in.gust_mps = gust_le_mps;
+        in.pitch_rate_radps = strip_omega.dot(yc);
+        const UnsteadyStripSection section = unsteady_section(st);
+        const UnsteadyStripRates rates = unsteady_strip_rates(
+            section, Eigen::Map<const UnsteadyStripState>(s.lags + lag_row), in);
+        work.lag_input.segment<kUnsteadyLagsWagner>(lag_row).setConstant(wash_mps);
+        work.lag_input.segment<kUnsteadyLagsKuessner>(lag_row + kUnsteadyLagsWagner).setConstant(gust_le_mps);
+        if (lagging) {
+          work.lag_rate.segment<kUnsteadyStripStates>(lag_row) = rates.state_dot_mps2;
+          phi += ((rates.circulatory_wash_mps - wash_mps) + (rates.gust_wash_mps - gust_c4_mps)) / speed;
+        } else {
+          work.lag_rate.segment<kUnsteadyStripStates>(lag_row).setZero();
+        }
+        // Apparent mass: the pitch-rate terms here; the accelerations' in the mass matrix.
+        const double width_m = st.area_m2 / st.chord_m;
+        apparent_force = -(rates.loads.apparent_mass_lift_npm * width_m) * zc;
+        apparent_moment = (rates.loads.pitch_moment_ea_nmpm * width_m) * yc;
+      }
       const double a = effective_alpha(polar, phi, kappa, dcl);
       const PolarPoint p = polar.at(a);
       const double cl = p.cl + dcl;
@@ -116,8 +242,12 @@ void compute_aero_loads(const Aircraft& aircraft, const AeroState& s,
       const double sphi = w / speed;
       const Eigen::Vector3d flow = (cphi * ci + sphi * si) * xc + (sphi * ci - cphi * si) * zc;
       const Eigen::Vector3d lift_dir = yc.cross(flow);
-      const Eigen::Vector3d force = q * st.area_m2 * (cl * lift_dir - cd * flow);
-      const Eigen::Vector3d moment = (q * st.area_m2 * st.chord_m * cm) * yc;
+      Eigen::Vector3d force = q * st.area_m2 * (cl * lift_dir - cd * flow);
+      Eigen::Vector3d moment = (q * st.area_m2 * st.chord_m * cm) * yc;
+      if (unsteady) {
+        force += apparent_force;
+        moment += apparent_moment;
+      }
       work.strip_force_b[i] = force;
       work.strip_moment_b[i] = moment;
       work.strip_alpha_rad[i] = a;

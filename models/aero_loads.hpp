@@ -3,10 +3,15 @@
 // rigid motion plus the elastic velocity from the mode shapes minus the local wind; its angle of
 // attack includes twist, elastic rotation, downwash (tail) and the finite-span induced angle; the
 // section polar gives the loads, which are summed about the CG and projected on the modes.
+// With Aircraft::aero.unsteady the circulation lags the three-quarter-chord wash (Wagner) and the
+// gust (Kuessner), the tail's downwash lags the wing's wake, and the strips add the apparent-mass
+// loads: their rate terms here, their acceleration terms as a mass matrix (apparent_mass_per_density)
+// that the equations of motion add to the structural one (docs/physics.md, "Unsteady strips").
 // Hot path: no allocation, no exceptions, no string lookups.
 #include <Eigen/Core>
 
 #include <array>
+#include <string>
 #include <vector>
 
 #include "models/aircraft.hpp"
@@ -24,6 +29,13 @@ struct AeroState {
   Eigen::Matrix3d c_eb = Eigen::Matrix3d::Identity();  // body to earth rotation
   const Eigen::Vector3d* wind_b = nullptr;  // per-strip air velocity in body axes; nullptr = calm
   Eigen::Vector3d wind_cg_b = Eigen::Vector3d::Zero();  // air velocity at the CG, body axes
+  // Unsteady model only: the lag states (unsteady_state_count entries, unsteady_state_names
+  // order), and the air velocity at each strip's leading edge, where Kuessner's function meets
+  // the gust (nullptr: wind_b). lags_settled evaluates as if every lag had reached its input
+  // (steady flow: trim, steady derivatives).
+  const double* lags = nullptr;
+  const Eigen::Vector3d* wind_le_b = nullptr;
+  bool lags_settled = false;
 };
 
 // Increments that realise the uncertainty factors about the trim point (see aircraft.hpp), and
@@ -58,8 +70,23 @@ struct AeroWorkspace {
   // 6 per strip (translation, rotation): elastic displacement, elastic rate, and the strip's
   // force and section moment for the projection onto the modes.
   Eigen::VectorXd strip_motion, strip_rate, strip_load;
-  void resize(std::size_t n_strips);
+  // Unsteady model: each lag state's input (the value it settles to) and its derivative.
+  Eigen::VectorXd lag_input, lag_rate;
+  void resize(std::size_t n_strips, Eigen::Index n_lags = 0);
 };
+
+// The unsteady model's states (none for the quasi-steady model): per strip, in strip order, the
+// kUnsteadyStripStates lags of models/unsteady_aero.hpp ("<surface>_strip<NN>_wagner_lag_1_mps",
+// NN counted from 01 within the surface), then per surface with a downwash source, in surface
+// order, its lagged downwash ("<surface>_downwash_lag_rad").
+[[nodiscard]] Eigen::Index unsteady_state_count(const Aircraft& aircraft);
+[[nodiscard]] std::vector<std::string> unsteady_state_names(const Aircraft& aircraft);
+
+// The apparent mass of the strips per unit air density [kg / (kg/m^3) and the like], over the
+// accelerations (body velocity rate, body angular acceleration, modal accelerations): symmetric,
+// positive semi-definite, 6 + n_modes square, for the undeformed strips (the small-motion
+// linearisation the mode shapes make too). Zero for the quasi-steady model.
+[[nodiscard]] Eigen::MatrixXd apparent_mass_per_density(const Aircraft& aircraft);
 
 // The loads per unit of each derivative increment at an air state: the aircraft's loads gain
 // moment_y += delta_cm_alpha * cm_alpha_nm + delta_cm_q * cm_q_nm and force += delta_cl_alpha *

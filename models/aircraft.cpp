@@ -221,8 +221,9 @@ void build_surfaces(const YamlMap& top, Aircraft& ac) {
 
 void read_aerodynamics(const YamlMap& top, Aircraft& ac) {
   const YamlMap a = top.map("aerodynamics");
-  a.allow_only({"ground_effect", "downwash", "fuselage_drag_area_m2", "fuselage_drag_point_m"});
+  a.allow_only({"ground_effect", "unsteady", "downwash", "fuselage_drag_area_m2", "fuselage_drag_point_m"});
   ac.aero.ground_effect = a.flag("ground_effect", true);
+  ac.aero.unsteady = a.flag("unsteady", false);
   ac.aero.fuselage_drag_area_m2 = a.number_in("fuselage_drag_area_m2", 0.0, 100.0, 0.0);
   if (a.has("fuselage_drag_point_m"))
     ac.aero.fuselage_drag_point_b = vector3(a, "fuselage_drag_point_m") - ac.mass.properties.cg_b_m;
@@ -239,8 +240,24 @@ void read_aerodynamics(const YamlMap& top, Aircraft& ac) {
   const int source = find("source");
   if (source >= receiver)
     d.fail("source", d.text("source"), "a surface listed before the one it sets the downwash of");
-  ac.surfaces[static_cast<std::size_t>(receiver)].downwash_source = source;
-  ac.surfaces[static_cast<std::size_t>(receiver)].downwash_factor = d.number_in("factor", 0.0, 3.0, 1.0);
+  SurfaceInfo& info = ac.surfaces[static_cast<std::size_t>(receiver)];
+  info.downwash_source = source;
+  info.downwash_factor = d.number_in("factor", 0.0, 3.0, 1.0);
+  // Area-weighted mean quarter chord of each surface along x.
+  const auto mean_x = [&](int k) {
+    const SurfaceInfo& sf = ac.surfaces[static_cast<std::size_t>(k)];
+    double ax = 0.0, area = 0.0;
+    for (int j = sf.first_strip; j < sf.first_strip + sf.strip_count; ++j) {
+      const Strip& st = ac.strips[static_cast<std::size_t>(j)];
+      ax += st.area_m2 * st.r_b.x();
+      area += st.area_m2;
+    }
+    return ax / area;
+  };
+  info.downwash_lag_distance_m = mean_x(source) - mean_x(receiver);
+  if (ac.aero.unsteady && !(info.downwash_lag_distance_m > 0.0))
+    d.fail("surface", d.text("surface"),
+           "a surface behind its downwash source (the unsteady model lags the wake over the distance)");
 }
 
 void read_loads(const YamlMap& top, Aircraft& ac) {

@@ -78,10 +78,16 @@ struct SurfaceInfo {
   bool vertical = false;
   int downwash_source = -1;     // surface whose lift sets this surface's downwash
   double downwash_factor = 1.0;
+  // Distance along x from the source's mean quarter chord to this surface's: the wake travels it
+  // in l / V (the downwash lag of the unsteady model).
+  double downwash_lag_distance_m = 0.0;
 };
 
 struct AeroOptions {
   bool ground_effect = true;
+  // Unsteady strip aerodynamics (Wagner and Kuessner lags, apparent mass, downwash lag; see
+  // docs/physics.md); false: the quasi-steady model.
+  bool unsteady = false;
   double fuselage_drag_area_m2 = 0.0;  // C_D * S of fuselage, booms and pods
   Eigen::Vector3d fuselage_drag_point_b = Eigen::Vector3d::Zero();
 };

@@ -157,6 +157,8 @@ UnsteadyStripRates unsteady_strip_rates(const UnsteadyStripSection& section,
       lagged_wash_mps(section.kuessner, input.gust_mps, state_mps, kKuessnerFirstState,
                       reduced_time_rate_ps, out.state_dot_mps2);
 
+  out.circulatory_wash_mps = circulatory_wash_mps;
+  out.gust_wash_mps = gust_wash_mps;
   UnsteadyStripLoads& loads = out.loads;
   const double lift_per_wash = 2.0 * pi * input.density_kgpm3 * input.airspeed_mps * b;
   loads.circulatory_lift_npm = lift_per_wash * circulatory_wash_mps;

@@ -171,6 +171,10 @@ struct UnsteadyStripLoads {
 struct UnsteadyStripRates {
   UnsteadyStripState state_dot_mps2 = UnsteadyStripState::Zero();  // [m/s^2]
   UnsteadyStripLoads loads;
+  // The washes the circulation sees: (1 - a1 - a2) w_34 + a1 x_0 + a2 x_1 and the gust's
+  // counterpart (the simulator feeds them to the section polar).
+  double circulatory_wash_mps = 0.0;
+  double gust_wash_mps = 0.0;
 };
 
 // State derivative and loads for the hot path: no allocation, no exceptions. The section must

@@ -2,6 +2,8 @@
 
 #include "common/error.hpp"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 
@@ -15,11 +17,24 @@ using models::Control;
 using models::SensorChannel;
 
 Dynamics::Dynamics(std::shared_ptr<const models::Aircraft> aircraft)
-    : aircraft_(std::move(aircraft)), layout_(aircraft_->n_modes) {
+    : aircraft_(std::move(aircraft)),
+      layout_(aircraft_->n_modes, models::unsteady_state_names(*aircraft_)) {
   const auto& s = aircraft_->structure;
   mass_inv_ = s.mass_ff().inverse();
   mass_inv_stiffness_ = mass_inv_ * s.stiffness_ff();
   mass_inv_damping_ = mass_inv_ * s.damping_ff();
+  if (aircraft_->aero.unsteady) {
+    stiffness_ = s.stiffness_ff();
+    damping_ = s.damping_ff();
+    const int nm = aircraft_->n_modes;
+    Eigen::MatrixXd mass = Eigen::MatrixXd::Zero(6 + nm, 6 + nm);
+    mass.topLeftCorner<3, 3>() = aircraft_->mass.properties.mass_kg * Eigen::Matrix3d::Identity();
+    mass.block<3, 3>(3, 3) = aircraft_->mass.properties.inertia_cg_kgm2;
+    mass.bottomRightCorner(nm, nm) = s.mass_ff();
+    const Eigen::MatrixXd apparent = models::apparent_mass_per_density(*aircraft_);
+    free_solver_ = ApparentMassSolver::make(mass, apparent);
+    held_solver_ = ApparentMassSolver::make(mass.bottomRightCorner(nm, nm), apparent.bottomRightCorner(nm, nm));
+  }
   HALE_DEMAND(aircraft_->strip_shapes.rows() == 6 * static_cast<Eigen::Index>(aircraft_->strips.size()) &&
                   aircraft_->strip_shapes.cols() == aircraft_->n_modes,
               "Aircraft::strip_shapes does not match the strips: call models::stack_strip_shapes after editing them");
@@ -27,10 +42,36 @@ Dynamics::Dynamics(std::shared_ptr<const models::Aircraft> aircraft)
     if (st.r_b.x() > forward_most_b_.x()) forward_most_b_ = st.r_b;
 }
 
+Dynamics::ApparentMassSolver Dynamics::ApparentMassSolver::make(const Eigen::MatrixXd& mass,
+                                                               const Eigen::MatrixXd& apparent) {
+  const Eigen::LLT<Eigen::MatrixXd> llt(mass);
+  HALE_DEMAND(llt.info() == Eigen::Success, "a positive definite structural mass matrix");
+  const Eigen::MatrixXd l_inv = llt.matrixL().solve(Eigen::MatrixXd::Identity(mass.rows(), mass.cols()));
+  const Eigen::MatrixXd scaled = l_inv * apparent * l_inv.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (scaled + scaled.transpose()));
+  HALE_DEMAND(eig.info() == Eigen::Success, "an eigen-decomposition of the apparent mass");
+  ApparentMassSolver solver;
+  solver.p = l_inv.transpose() * eig.eigenvectors();
+  solver.lambda = eig.eigenvalues();
+  return solver;
+}
+
+void Dynamics::ApparentMassSolver::apply(double density_kgpm3, Eigen::Ref<Eigen::VectorXd> load,
+                                         Eigen::Ref<Eigen::VectorXd> work) const {
+  work.noalias() = p.transpose() * load;
+  work.array() /= 1.0 + density_kgpm3 * lambda.array();
+  load.noalias() = p * work;
+}
+
 DynamicsContext Dynamics::make_context() const {
   DynamicsContext ctx;
-  ctx.aero_work.resize(aircraft_->strips.size());
+  ctx.aero_work.resize(aircraft_->strips.size(), layout_.aero_lag_count());
   ctx.wind_b.assign(aircraft_->strips.size(), Eigen::Vector3d::Zero());
+  if (aircraft_->aero.unsteady) {
+    ctx.wind_le_b.assign(aircraft_->strips.size(), Eigen::Vector3d::Zero());
+    ctx.generalised_load = Eigen::VectorXd::Zero(6 + layout_.n_modes());
+    ctx.generalised_work = Eigen::VectorXd::Zero(6 + layout_.n_modes());
+  }
   ctx.modal_force = Eigen::VectorXd::Zero(layout_.n_modes());
   ctx.record.aero.modal_force = Eigen::VectorXd::Zero(layout_.n_modes());
   return ctx;
@@ -54,6 +95,55 @@ void start_gust(const Dynamics& dynamics, const Eigen::Ref<const Eigen::VectorXd
   ctx.wind.gust_started = true;
 }
 
+models::AeroState Dynamics::aero_state(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+                                       DynamicsContext& ctx) const {
+  const models::Aircraft& ac = *aircraft_;
+  const Eigen::Vector3d r_e = x.segment<3>(StateLayout::kPosition);
+  const Eigen::Matrix3d c_eb = body_to_earth(x);
+  const Eigen::Matrix3d c_be = c_eb.transpose();
+  const double altitude = -r_e.z();
+
+  // Wind at each strip (the gust is met at each strip's own position).
+  const Eigen::Vector3d wind_cg_e = ctx.wind.at(t, r_e);
+  const bool spatial = ctx.wind.has_spatial_gust();
+  for (std::size_t i = 0; i < ac.strips.size(); ++i)
+    ctx.wind_b[i] = spatial ? Eigen::Vector3d(c_be * ctx.wind.at(t, r_e + c_eb * ac.strips[i].r_b))
+                            : Eigen::Vector3d(c_be * wind_cg_e);
+
+  models::AeroState as;
+  as.v_b = x.segment<3>(StateLayout::kVelocity);
+  as.omega_b = x.segment<3>(StateLayout::kRate);
+  as.eta = x.data() + layout_.eta();
+  as.eta_dot = x.data() + layout_.eta_dot();
+  for (int c = 0; c < models::kNumControls; ++c)
+    as.controls_rad[static_cast<std::size_t>(c)] = x(layout_.actuator(static_cast<Control>(c)));
+  as.density_kgpm3 = models::isa_atmosphere(altitude).density_kgpm3;
+  as.cg_height_m = altitude;
+  as.c_eb = c_eb;
+  as.wind_b = ctx.wind_b.data();
+  as.wind_cg_b = c_be * wind_cg_e;
+  if (ac.aero.unsteady) {
+    // Kuessner's function starts when the gust meets the leading edge, a quarter chord ahead.
+    for (std::size_t i = 0; i < ac.strips.size(); ++i) {
+      const models::Strip& st = ac.strips[i];
+      ctx.wind_le_b[i] =
+          spatial ? Eigen::Vector3d(c_be * ctx.wind.at(t, r_e + c_eb * (st.r_b + 0.25 * st.chord_m * st.chord_b)))
+                  : ctx.wind_b[i];
+    }
+    as.wind_le_b = ctx.wind_le_b.data();
+    as.lags = x.data() + layout_.aero_lags();
+  }
+  return as;
+}
+
+void Dynamics::settle_aero_lags(double t, Eigen::Ref<Eigen::VectorXd> x, DynamicsContext& ctx) const {
+  if (!aircraft_->aero.unsteady) return;
+  models::AeroState as = aero_state(t, x, ctx);
+  as.lags_settled = true;
+  models::compute_aero_loads(*aircraft_, as, ctx.increments, ctx.aero_work, ctx.record.aero);
+  x.segment(layout_.aero_lags(), layout_.aero_lag_count()) = ctx.aero_work.lag_input;
+}
+
 void Dynamics::derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& x, const ControlInputs& u,
                           DynamicsContext& ctx, Eigen::Ref<Eigen::VectorXd> xdot) const {
   const models::Aircraft& ac = *aircraft_;
@@ -67,26 +157,9 @@ void Dynamics::derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& x, 
   const Eigen::Matrix3d c_be = c_eb.transpose();
   const double altitude = -r_e.z();
   const models::Atmosphere atm = models::isa_atmosphere(altitude);
-
-  // Wind at each strip (the gust is met at each strip's own position).
-  const Eigen::Vector3d wind_cg_e = ctx.wind.at(t, r_e);
   const bool spatial = ctx.wind.has_spatial_gust();
-  for (std::size_t i = 0; i < ac.strips.size(); ++i)
-    ctx.wind_b[i] = spatial ? Eigen::Vector3d(c_be * ctx.wind.at(t, r_e + c_eb * ac.strips[i].r_b))
-                            : Eigen::Vector3d(c_be * wind_cg_e);
 
-  models::AeroState as;
-  as.v_b = v_b;
-  as.omega_b = omega;
-  as.eta = eta;
-  as.eta_dot = eta_dot;
-  for (int c = 0; c < models::kNumControls; ++c)
-    as.controls_rad[static_cast<std::size_t>(c)] = x(layout_.actuator(static_cast<Control>(c)));
-  as.density_kgpm3 = atm.density_kgpm3;
-  as.cg_height_m = altitude;
-  as.c_eb = c_eb;
-  as.wind_b = ctx.wind_b.data();
-  as.wind_cg_b = c_be * wind_cg_e;
+  const models::AeroState as = aero_state(t, x, ctx);
   EvaluationRecord& rec = ctx.record;
   models::compute_aero_loads(ac, as, ctx.increments, ctx.aero_work, rec.aero);
 
@@ -116,7 +189,8 @@ void Dynamics::derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& x, 
   rec.propulsion_force_b = f_prop;
   rec.propulsion_moment_b = m_prop;
 
-  // Rigid body, Eq. 13 (mean axes: no inertial coupling with the elastic modes).
+  // Rigid body, Eq. 13 (mean axes: no inertial coupling with the elastic modes, but for the
+  // apparent mass of the unsteady model).
   const double phi = x(StateLayout::kEuler);
   const double theta = x(StateLayout::kEuler + 1);
   xdot.segment<3>(StateLayout::kPosition) = c_eb * v_b;
@@ -130,18 +204,40 @@ void Dynamics::derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& x, 
     xdot(StateLayout::kEuler + 2) = (omega.y() * sp + omega.z() * cp) / ct;
     const double m = ac.mass.properties.mass_kg;
     const Eigen::Vector3d g_b = c_be * Eigen::Vector3d(0.0, 0.0, models::kStandardGravityMps2);
-    xdot.segment<3>(StateLayout::kVelocity) = (rec.aero.force_b + f_prop) / m + g_b - omega.cross(v_b);
     const Eigen::Matrix3d& inertia = ac.mass.properties.inertia_cg_kgm2;
-    xdot.segment<3>(StateLayout::kRate) =
-        ac.mass.inertia_inverse * (rec.aero.moment_b + m_prop - omega.cross(inertia * omega));
+    if (ac.aero.unsteady) {
+      ctx.generalised_load.head<3>() = rec.aero.force_b + f_prop + m * (g_b - omega.cross(v_b));
+      ctx.generalised_load.segment<3>(3) = rec.aero.moment_b + m_prop - omega.cross(inertia * omega);
+    } else {
+      xdot.segment<3>(StateLayout::kVelocity) = (rec.aero.force_b + f_prop) / m + g_b - omega.cross(v_b);
+      xdot.segment<3>(StateLayout::kRate) =
+          ac.mass.inertia_inverse * (rec.aero.moment_b + m_prop - omega.cross(inertia * omega));
+    }
   }
 
   // Structure, Eq. 14: M u'' + D u' + K u = Phi^T P.
   const Eigen::Map<const Eigen::VectorXd> eta_v(eta, nm);
   xdot.segment(layout_.eta(), nm) = eta_dot_v;
-  xdot.segment(layout_.eta_dot(), nm).noalias() = mass_inv_ * ctx.modal_force;
-  xdot.segment(layout_.eta_dot(), nm).noalias() -= mass_inv_stiffness_ * eta_v;
-  xdot.segment(layout_.eta_dot(), nm).noalias() -= mass_inv_damping_ * eta_dot_v;
+  if (ac.aero.unsteady) {
+    // (M + M_a) q'' = loads: the apparent mass couples the rigid body and the modes.
+    Eigen::VectorXd& load = ctx.generalised_load;
+    load.tail(nm) = ctx.modal_force;
+    load.tail(nm).noalias() -= stiffness_ * eta_v;
+    load.tail(nm).noalias() -= damping_ * eta_dot_v;
+    if (ctx.on_trailer) {
+      held_solver_.apply(atm.density_kgpm3, load.tail(nm), ctx.generalised_work.head(nm));
+    } else {
+      free_solver_.apply(atm.density_kgpm3, load, ctx.generalised_work);
+      xdot.segment<3>(StateLayout::kVelocity) = load.head<3>();
+      xdot.segment<3>(StateLayout::kRate) = load.segment<3>(3);
+    }
+    xdot.segment(layout_.eta_dot(), nm) = load.tail(nm);
+    xdot.segment(layout_.aero_lags(), layout_.aero_lag_count()) = ctx.aero_work.lag_rate;
+  } else {
+    xdot.segment(layout_.eta_dot(), nm).noalias() = mass_inv_ * ctx.modal_force;
+    xdot.segment(layout_.eta_dot(), nm).noalias() -= mass_inv_stiffness_ * eta_v;
+    xdot.segment(layout_.eta_dot(), nm).noalias() -= mass_inv_damping_ * eta_dot_v;
+  }
 
   // Actuators and motor.
   for (int c = 0; c < models::kNumControls; ++c) {

@@ -22,6 +22,11 @@ Eigen::VectorXd StateLayout::tolerance_scales() const {
     s(sensor(ch)) = scale;
     s(sensor(ch) + 1) = 10.0 * scale;  // the filters' rates: scale times ~10 rad/s bandwidth
   }
+  for (int i = 0; i < aero_lag_count(); ++i) {
+    const std::string& name = aero_lag_names_[static_cast<std::size_t>(i)];
+    const bool angle = name.size() > 4 && name.compare(name.size() - 4, 4, "_rad") == 0;
+    s(aero_lags() + i) = angle ? 0.01 : 1.0;
+  }
   return s;
 }
 
@@ -41,6 +46,7 @@ std::vector<std::string> StateLayout::names() const {
     n.push_back(base + "_filtered");
     n.push_back(base + "_filtered_rate");
   }
+  n.insert(n.end(), aero_lag_names_.begin(), aero_lag_names_.end());
   return n;
 }
 

@@ -30,7 +30,8 @@ public:
     tas_ = models::tas_from_eas(target.veas_mps, rho);
   }
 
-  [[nodiscard]] Eigen::VectorXd state(const Eigen::VectorXd& z) const {
+  // The state of the unknowns, with the aerodynamic lags settled (steady flow).
+  [[nodiscard]] Eigen::VectorXd state(const Eigen::VectorXd& z) {
     Eigen::VectorXd x = Eigen::VectorXd::Zero(layout_.size());
     const double alpha = z(Unknowns::kAlpha);
     x(StateLayout::kPosition + 2) = -target_.altitude_m;
@@ -40,6 +41,7 @@ public:
     x.segment(layout_.eta(), layout_.n_modes()) = z.tail(layout_.n_modes());
     x(layout_.actuator(Control::kElevator)) = z(Unknowns::kElevator);
     x(layout_.motor()) = z(Unknowns::kMotor);
+    d_.settle_aero_lags(0.0, x, ctx_);
     return x;
   }
 
@@ -110,8 +112,10 @@ AircraftCoefficients aircraft_coefficients(const Dynamics& d, const Eigen::Vecto
                                            const models::DerivativeIncrements& increments) {
   DynamicsContext ctx = d.make_context();
   ctx.increments = increments;
+  Eigen::VectorXd x = state;
+  d.settle_aero_lags(0.0, x, ctx);
   Eigen::VectorXd xdot = Eigen::VectorXd::Zero(d.layout().size());
-  d.derivative(0.0, state, ControlInputs{}, ctx, xdot);
+  d.derivative(0.0, x, ControlInputs{}, ctx, xdot);
   const auto& a = ctx.record.aero;
   const auto& ref = d.aircraft().reference;
   const double qs = a.dynamic_pressure_pa * ref.area_m2;

@@ -62,7 +62,8 @@ TrimResult trim(const Dynamics& dynamics, const TrimTarget& target, const TrimOp
 // derivative for C_m_alpha, C_m_q and C_L_alpha, referred to the trim's angle of attack.
 models::DerivativeIncrements derivative_increments(const TrimResult& trim, const models::UncertaintyFactors& factors);
 
-// Aircraft coefficients (C_L, C_m about the CG) of a state, with the given increments.
+// Aircraft coefficients (C_L, C_m about the CG) of a state, with the given increments, in steady
+// flow (the unsteady model's lags settled at that state).
 struct AircraftCoefficients {
   double cl = 0.0;
   double cm = 0.0;

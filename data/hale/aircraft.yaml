@@ -46,6 +46,7 @@ surfaces:
 
 aerodynamics:
   ground_effect: true
+  unsteady: false   # quasi-steady strips; true: Wagner/Kuessner lags, apparent mass (docs/physics.md)
   downwash: {surface: horizontal_tail, source: wing, factor: 1.0}
   fuselage_drag_area_m2: 0.06     # fuselage boom, nose pod and motor pods: C_D * S
   fuselage_drag_point_m: [-1.0, 0.0, 0.0]

@@ -5,7 +5,7 @@
 // (__libc_malloc, ...): Eigen's dynamic matrices come from malloc, not from operator new. On the
 // shipped aircraft (data/hale/aircraft.yaml), trimmed, the right-hand side is evaluated over many
 // states: free flight through a 1-cos gust and a wind time series, and on the launch trailer, from
-// the first call on. The same state evaluated again must give the same bits (no scratch value of
+// the first call on; and the same with the unsteady aerodynamics. The same state evaluated again must give the same bits (no scratch value of
 // one call leaks into the next).
 #include <gtest/gtest.h>
 
@@ -108,8 +108,8 @@ TEST(DerivativeAllocation, CounterSeesOperatorNewAndEigen) {
 #endif
 }
 
-TEST(DerivativeAllocation, DerivativeAllocatesNothingOnTheShippedAircraft) {
-  const Dynamics d(testing::shipped_aircraft());
+void expect_no_allocation(const std::shared_ptr<const models::Aircraft>& aircraft) {
+  const Dynamics d(aircraft);
   const TrimResult t = trim(d, {10.0, 50.0, 0.0});
   ASSERT_TRUE(t.converged) << t.reason;
   const StateLayout& layout = d.layout();
@@ -163,6 +163,14 @@ TEST(DerivativeAllocation, DerivativeAllocatesNothingOnTheShippedAircraft) {
   ctx.on_trailer = false;
   d.derivative(0.0, t.state, t.inputs, ctx, again);
   EXPECT_TRUE(same_bits(first, again)) << "the same state gives the same derivative";
+}
+
+TEST(DerivativeAllocation, DerivativeAllocatesNothingOnTheShippedAircraft) {
+  expect_no_allocation(testing::shipped_aircraft());
+}
+
+TEST(DerivativeAllocation, DerivativeAllocatesNothingWithTheUnsteadyAerodynamics) {
+  expect_no_allocation(testing::shipped_unsteady_aircraft());
 }
 
 }  // namespace

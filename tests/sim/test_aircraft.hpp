@@ -16,4 +16,11 @@ inline std::shared_ptr<const models::Aircraft> shipped_aircraft() {
   return aircraft;
 }
 
+// The shipped aircraft with the unsteady strip aerodynamics (aerodynamics.unsteady: true).
+inline std::shared_ptr<const models::Aircraft> shipped_unsteady_aircraft() {
+  static const auto aircraft = models::load_aircraft(source_path("data/hale/aircraft.yaml"),
+                                                     {{"aerodynamics.unsteady", "true"}});
+  return aircraft;
+}
+
 }  // namespace hale::sim::testing
