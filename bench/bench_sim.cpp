@@ -1,5 +1,6 @@
 // Simulator speed: one right-hand-side evaluation and 15 s of flight (held controls from trim, and
-// the closed-loop takeoff), for both CVODE methods and both restart policies at the FCS samples.
+// the closed-loop takeoff), for both CVODE methods and both restart policies at the FCS samples,
+// and for the quasi-steady and the unsteady strip aerodynamics.
 // Run: build/bench/bench_sim --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -10,8 +11,14 @@
 namespace {
 std::string path(const char* rel) { return std::string(HALE_SOURCE_DIR) + "/" + rel; }
 
+// range(0): 0 the quasi-steady strips (the shipped aircraft), 1 the unsteady ones.
+hale::Overrides aero_overrides(const benchmark::State& state) {
+  if (state.range(0) == 0) return {};
+  return {{"aircraft.aerodynamics.unsteady", "true"}};
+}
+
 void BM_RightHandSide(benchmark::State& state) {
-  const auto sc = hale::sim::load_scenario(path("data/scenarios/trim-hold.yaml"));
+  const auto sc = hale::sim::load_scenario(path("data/scenarios/trim-hold.yaml"), aero_overrides(state));
   const hale::sim::Dynamics d(sc.aircraft);
   const auto t = hale::sim::trim(d, {10.0, 100.0, 0.0});
   auto ctx = d.make_context();
@@ -29,7 +36,7 @@ void BM_RightHandSide(benchmark::State& state) {
   state.counters["modes"] = sc.aircraft->n_modes;
   state.counters["states"] = d.layout().size();
 }
-BENCHMARK(BM_RightHandSide);
+BENCHMARK(BM_RightHandSide)->Arg(0)->Arg(1);
 
 void run_scenario(benchmark::State& state, const char* file, hale::Overrides overrides) {
   const auto sc = hale::sim::load_scenario(path(file), overrides);
@@ -63,8 +70,13 @@ void BM_TrimHold15s(benchmark::State& state) {
 void BM_Takeoff15s(benchmark::State& state) {
   run_scenario(state, "data/scenarios/takeoff.yaml", solver_overrides(state));
 }
+// The closed-loop takeoff with the scenario file's solver, per aerodynamic model (aero_overrides).
+void BM_TakeoffAero15s(benchmark::State& state) {
+  run_scenario(state, "data/scenarios/takeoff.yaml", aero_overrides(state));
+}
 }  // namespace
 
+BENCHMARK(BM_TakeoffAero15s)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TrimHold15s)->ArgsProduct({{0, 1, 2}, {1, 0}})->Args({3, 1})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Takeoff15s)->ArgsProduct({{0, 1, 2}, {1, 0}})->Args({3, 1})->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -31,6 +31,13 @@ inline std::shared_ptr<const models::Aircraft> shipped_aircraft() {
   return aircraft;
 }
 
+// The shipped aircraft with the unsteady strip aerodynamics (aerodynamics.unsteady: true).
+inline std::shared_ptr<const models::Aircraft> shipped_unsteady_aircraft() {
+  static const auto aircraft = models::load_aircraft(source_path("data/hale/aircraft.yaml"),
+                                                     {{"aerodynamics.unsteady", "true"}});
+  return aircraft;
+}
+
 inline const fcs::ControlLaws& shipped_laws() {
   static const fcs::ControlLaws laws =
       fcs::load_control_laws_file(source_path("data/hale/fcs.yaml"));

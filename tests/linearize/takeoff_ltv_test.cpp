@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <chrono>
+#include <cstdio>
 #include <iostream>
 
 #include "fcs/continuous_law.hpp"
@@ -36,10 +38,9 @@ struct Takeoff {
   LtvPlant plant;
 };
 
-const Takeoff& takeoff() {
-  static const Takeoff t = [] {
+Takeoff make_takeoff(const Overrides& overrides) {
     Takeoff r;
-    r.scenario = sim::load_scenario(testing::source_path("data/scenarios/takeoff.yaml"));
+    r.scenario = sim::load_scenario(testing::source_path("data/scenarios/takeoff.yaml"), overrides);
     r.run = fly_nominal(r.scenario);
     if (!r.run.ok) throw std::runtime_error(r.run.reason);
     r.dynamics = std::make_unique<sim::Dynamics>(r.scenario.aircraft);
@@ -47,12 +48,20 @@ const Takeoff& takeoff() {
     r.plant = linearize_along(*r.dynamics, NominalTrajectory(*r.dynamics, r.run.result), r.grid);
     for (auto& p : r.plant.points) remove_round_off(p);
     return r;
-  }();
+}
+
+const Takeoff& takeoff() {
+  static const Takeoff t = make_takeoff({});
   return t;
 }
 
-TEST(TakeoffLtv, ClosedLoopMatchesNonlinearResponseToSmallInputs) {
-  const Takeoff& t = takeoff();
+// The takeoff with the unsteady strip aerodynamics.
+const Takeoff& unsteady_takeoff() {
+  static const Takeoff t = make_takeoff({{"aircraft.aerodynamics.unsteady", "true"}});
+  return t;
+}
+
+void expect_closed_loop_matches_nonlinear(const Takeoff& t) {
   ASSERT_TRUE(t.plant.ok) << t.plant.reason;
   const fcs::ContinuousLaw law = fcs::continuous_law(*t.scenario.laws, t.scenario.mode, false);
   const auto& sensors = t.scenario.aircraft->sensors;
@@ -105,6 +114,20 @@ TEST(TakeoffLtv, ClosedLoopMatchesNonlinearResponseToSmallInputs) {
       EXPECT_LT(err, kLinearVsNonlinear) << c.name << ", " << lin_name;
     }
   }
+}
+
+TEST(TakeoffLtv, ClosedLoopMatchesNonlinearResponseToSmallInputs) {
+  expect_closed_loop_matches_nonlinear(takeoff());
+}
+
+TEST(TakeoffLtv, ClosedLoopMatchesNonlinearResponseWithUnsteadyAerodynamics) {
+  const auto start = std::chrono::steady_clock::now();
+  const Takeoff& t = unsteady_takeoff();
+  std::printf("[ measured ] unsteady takeoff: %d plant states, nominal flight and linearisation on "
+              "%zu points %.2f s\n",
+              t.dynamics->layout().size(), t.grid.size(),
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  expect_closed_loop_matches_nonlinear(t);
 }
 
 // The same linear loop against the simulator itself, with the discrete flight-control software

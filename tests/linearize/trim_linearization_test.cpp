@@ -30,8 +30,8 @@ std::vector<double> sample_times(double t0, double t1, double dt) {
 }
 
 // Small elevator doublet and small vertical gust on the open-loop aircraft from trim.
-TEST(TrimLinearization, MatchesNonlinearResponseToSmallInputs) {
-  const sim::Dynamics d(testing::shipped_aircraft());
+void expect_linear_matches_nonlinear(const std::shared_ptr<const models::Aircraft>& aircraft) {
+  const sim::Dynamics d(aircraft);
   const OperatingPoint op = testing::trim_point(d);
   const PlantLinearization lin = linearize_plant(d, op);
   ASSERT_TRUE(lin.ok) << lin.reason;
@@ -80,6 +80,15 @@ TEST(TrimLinearization, MatchesNonlinearResponseToSmallInputs) {
           << c.name << ", " << lin.model.output_names[static_cast<std::size_t>(ch)];
     }
   }
+}
+
+TEST(TrimLinearization, MatchesNonlinearResponseToSmallInputs) {
+  expect_linear_matches_nonlinear(testing::shipped_aircraft());
+}
+
+// The same with the unsteady strip aerodynamics: its lag states and apparent mass linearised too.
+TEST(TrimLinearization, MatchesNonlinearResponseToSmallInputsWithUnsteadyAerodynamics) {
+  expect_linear_matches_nonlinear(testing::shipped_unsteady_aircraft());
 }
 
 TEST(TrimLinearization, CentralDifferencesAgreeWithHalfStep) {
