@@ -199,30 +199,31 @@ void compute_aero_loads(const Aircraft& aircraft, const AeroState& s,
         // control's lift as its equivalent angle) through Wagner's function, and from the gust
         // met at the leading edge through Kuessner's. The lags shift the angle the polar sees by
         // their deficit, so settled lags give the quasi-steady angle exactly.
-        const Eigen::Vector3d strip_omega = s.omega_b + work.strip_rate.segment<3>(row + 3);
-        const Eigen::Vector3d v34 = v + strip_omega.cross(-0.5 * st.chord_m * xc);
-        phi = std::atan2(v34.dot(zc), v34.dot(xc)) - downwash;
+        const double pitch_rate_radps = (s.omega_b + work.strip_rate.segment<3>(row + 3)).dot(yc);
         const double gust_c4_mps = s.wind_b != nullptr ? -s.wind_b[i].dot(zc) : 0.0;
         const double gust_le_mps =
             s.wind_le_b != nullptr ? -s.wind_le_b[i].dot(zc) : gust_c4_mps;
-        const double wash_mps = speed * (phi + dcl / polar.lift_slope_per_rad()) - gust_c4_mps;
+        // The quarter-chord wash of the quasi-steady model without the gust, and the wash at the
+        // three-quarter chord (plus the strip's pitch rate times the half chord).
+        const double wash_c4_mps = speed * (phi + dcl / polar.lift_slope_per_rad()) - gust_c4_mps;
+        const UnsteadyStripSection section = unsteady_section(st);
         UnsteadyStripInput in;
         in.airspeed_mps = speed;
         in.density_kgpm3 = s.density_kgpm3;
-        in.wash_34_mps = wash_mps;
+        in.wash_34_mps = three_quarter_chord_wash_mps(section, speed, 0.0, wash_c4_mps, pitch_rate_radps);
         in.gust_mps = gust_le_mps;
-        in.pitch_rate_radps = strip_omega.dot(yc);
-        const UnsteadyStripSection section = unsteady_section(st);
+        in.pitch_rate_radps = pitch_rate_radps;
         const UnsteadyStripRates rates = unsteady_strip_rates(
             section, Eigen::Map<const UnsteadyStripState>(s.lags + lag_row), in);
-        work.lag_input.segment<kUnsteadyLagsWagner>(lag_row).setConstant(wash_mps);
+        work.lag_input.segment<kUnsteadyLagsWagner>(lag_row).setConstant(in.wash_34_mps);
         work.lag_input.segment<kUnsteadyLagsKuessner>(lag_row + kUnsteadyLagsWagner).setConstant(gust_le_mps);
-        if (lagging) {
+        const double circulatory_mps = lagging ? rates.circulatory_wash_mps : in.wash_34_mps;
+        const double gust_mps = lagging ? rates.gust_wash_mps : gust_le_mps;
+        if (lagging)
           work.lag_rate.segment<kUnsteadyStripStates>(lag_row) = rates.state_dot_mps2;
-          phi += ((rates.circulatory_wash_mps - wash_mps) + (rates.gust_wash_mps - gust_c4_mps)) / speed;
-        } else {
+        else
           work.lag_rate.segment<kUnsteadyStripStates>(lag_row).setZero();
-        }
+        phi += ((circulatory_mps - wash_c4_mps) + (gust_mps - gust_c4_mps)) / speed;
         // Apparent mass: the pitch-rate terms here; the accelerations' in the mass matrix.
         const double width_m = st.area_m2 / st.chord_m;
         apparent_force = -(rates.loads.apparent_mass_lift_npm * width_m) * zc;

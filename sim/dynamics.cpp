@@ -96,10 +96,10 @@ void start_gust(const Dynamics& dynamics, const Eigen::Ref<const Eigen::VectorXd
 }
 
 models::AeroState Dynamics::aero_state(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+                                       const Eigen::Matrix3d& c_eb, double density_kgpm3,
                                        DynamicsContext& ctx) const {
   const models::Aircraft& ac = *aircraft_;
   const Eigen::Vector3d r_e = x.segment<3>(StateLayout::kPosition);
-  const Eigen::Matrix3d c_eb = body_to_earth(x);
   const Eigen::Matrix3d c_be = c_eb.transpose();
   const double altitude = -r_e.z();
 
@@ -117,7 +117,7 @@ models::AeroState Dynamics::aero_state(double t, const Eigen::Ref<const Eigen::V
   as.eta_dot = x.data() + layout_.eta_dot();
   for (int c = 0; c < models::kNumControls; ++c)
     as.controls_rad[static_cast<std::size_t>(c)] = x(layout_.actuator(static_cast<Control>(c)));
-  as.density_kgpm3 = models::isa_atmosphere(altitude).density_kgpm3;
+  as.density_kgpm3 = density_kgpm3;
   as.cg_height_m = altitude;
   as.c_eb = c_eb;
   as.wind_b = ctx.wind_b.data();
@@ -138,7 +138,8 @@ models::AeroState Dynamics::aero_state(double t, const Eigen::Ref<const Eigen::V
 
 void Dynamics::settle_aero_lags(double t, Eigen::Ref<Eigen::VectorXd> x, DynamicsContext& ctx) const {
   if (!aircraft_->aero.unsteady) return;
-  models::AeroState as = aero_state(t, x, ctx);
+  const double density_kgpm3 = models::isa_atmosphere(-x(StateLayout::kPosition + 2)).density_kgpm3;
+  models::AeroState as = aero_state(t, x, body_to_earth(x), density_kgpm3, ctx);
   as.lags_settled = true;
   models::compute_aero_loads(*aircraft_, as, ctx.increments, ctx.aero_work, ctx.record.aero);
   x.segment(layout_.aero_lags(), layout_.aero_lag_count()) = ctx.aero_work.lag_input;
@@ -159,7 +160,7 @@ void Dynamics::derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& x, 
   const models::Atmosphere atm = models::isa_atmosphere(altitude);
   const bool spatial = ctx.wind.has_spatial_gust();
 
-  const models::AeroState as = aero_state(t, x, ctx);
+  const models::AeroState as = aero_state(t, x, c_eb, atm.density_kgpm3, ctx);
   EvaluationRecord& rec = ctx.record;
   models::compute_aero_loads(ac, as, ctx.increments, ctx.aero_work, rec.aero);
 

@@ -84,6 +84,7 @@ private:
                                                  const Eigen::Vector3d& wind_at_probe_b) const;
   // The air state of x for the aerodynamic loads (fills the context's per-strip winds).
   [[nodiscard]] models::AeroState aero_state(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+                                             const Eigen::Matrix3d& c_eb, double density_kgpm3,
                                              DynamicsContext& ctx) const;
   // Unsteady model: (M + rho M_a)^-1 applied to load, in place (6 + n_modes entries, or n_modes
   // with the rigid body held), from M^-1/2 M_a M^-1/2 = U diag(lambda) U^T, P = M^-T/2 U:
