@@ -196,3 +196,41 @@ TEST(Residualisation, TwoTimeScaleExampleMatchesTheSingularPerturbationLimit) {
 
 }  // namespace
 }  // namespace hale::linearize
+
+namespace hale::linearize {
+namespace {
+
+// The unsteady aerodynamic lags group by surface and lag over the strips (one time constant per
+// group, so a slow Wagner lag is never residualised with a fast Kuessner one); a downwash lag is
+// its own group.
+TEST(Residualisation, UnsteadyLagsGroupBySurfaceAndLag) {
+  const std::vector<std::string> names = {
+      "plant.wing_strip01_wagner_lag_1_mps",   "plant.wing_strip02_wagner_lag_1_mps",
+      "plant.wing_strip01_kuessner_lag_3_mps", "plant.horizontal_tail_strip04_wagner_lag_1_mps",
+      "plant.horizontal_tail_downwash_lag_rad", "plant.eta3"};
+  StateSpace m;
+  const auto n = static_cast<Eigen::Index>(names.size());
+  m.a = -Eigen::VectorXd::LinSpaced(n, 1.0, static_cast<double>(n)).asDiagonal().toDenseMatrix();
+  m.b = Eigen::MatrixXd::Zero(n, 1);
+  m.c = Eigen::MatrixXd::Zero(1, n);
+  m.d = Eigen::MatrixXd::Zero(1, 1);
+  m.state_names = names;
+  m.input_names = {"u"};
+  m.output_names = {"y"};
+  LtvModel model;
+  model.time_s = {0.0};
+  model.models = {m};
+  const std::vector<StateGroup> groups = state_groups(model);
+  std::vector<std::pair<std::string, std::vector<int>>> got;
+  for (const auto& g : groups) got.emplace_back(g.name, g.states);
+  const std::vector<std::pair<std::string, std::vector<int>>> expected = {
+      {"plant wing wagner_lag_1", {0, 1}},
+      {"plant wing kuessner_lag_3", {2}},
+      {"plant horizontal_tail wagner_lag_1", {3}},
+      {"plant horizontal_tail_downwash_lag_rad", {4}},
+      {"plant mode 3", {5}}};
+  EXPECT_EQ(got, expected);
+}
+
+}  // namespace
+}  // namespace hale::linearize
