@@ -13,6 +13,7 @@
 #include <numbers>
 #include <string>
 
+#include "common/error.hpp"
 #include "models/aero_loads.hpp"
 #include "models/unsteady_aero.hpp"
 #include "sim/scenario.hpp"
@@ -198,6 +199,32 @@ TEST(UnsteadyAero, ApparentMassInPlungeIsPiRhoBSquaredPerSpan) {
   EXPECT_GT(ev.minCoeff(), -1e-12 * ev.maxCoeff()) << "positive semi-definite";
   // The quasi-steady aircraft has none.
   EXPECT_EQ(models::apparent_mass_per_density(*testing::shipped_aircraft()).norm(), 0.0);
+}
+
+// The flag is a boolean, and the unsteady model needs the downwash surface behind its source
+// (the wake's travel distance); both errors name the key and the value.
+TEST(UnsteadyAero, BadFlagAndDownwashOrderAreNamed) {
+  const auto path = testing::source_path("data/hale/aircraft.yaml");
+  const auto message = [&](const Overrides& o) {
+    try {
+      (void)models::load_aircraft(path, o);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string bad_flag = message({{"aerodynamics.unsteady", "3"}});
+  EXPECT_NE(bad_flag.find("aerodynamics.unsteady"), std::string::npos) << bad_flag;
+  EXPECT_NE(bad_flag.find("3"), std::string::npos) << bad_flag;
+  // The tail moved ahead of the wing: fine quasi-steady, refused unsteady.
+  const Overrides tail_ahead = {{"surfaces.1.stations.0.x_le_m", "3.0"},
+                                {"surfaces.1.stations.1.x_le_m", "3.0"}};
+  EXPECT_EQ(message(tail_ahead), "");
+  Overrides unsteady_tail_ahead = tail_ahead;
+  unsteady_tail_ahead.push_back({"aerodynamics.unsteady", "true"});
+  const std::string order = message(unsteady_tail_ahead);
+  EXPECT_NE(order.find("aerodynamics.downwash.surface"), std::string::npos) << order;
+  EXPECT_NE(order.find("behind its downwash source"), std::string::npos) << order;
 }
 
 // The nominal closed-loop takeoff with the unsteady model (the shipped aircraft stays
