@@ -14,10 +14,8 @@ void apply_campaign(const std::string& campaign_file, const std::string& scenari
   const mc::Campaign campaign = mc::load_campaign(campaign_file, nominal);
   for (const auto& o : campaign.common)
     if (o.path == "scenario.wind.gust.energy_m3ps2") search.gust_energy_m3ps2 = std::stod(o.value);
-  for (const mc::Dispersion& d : campaign.dispersions) {
-    double lo = 0.0;
-    double hi = 0.0;
-    mc::value_range(d, lo, hi);
+  for (const Dispersion& d : campaign.dispersions) {
+    const auto [lo, hi] = value_range(d);
     const bool wind = d.key.rfind("scenario.wind.", 0) == 0;
     if (d.key == "scenario.wind.gust.gradient_m") {
       search.gradient_min_m = lo;

@@ -25,7 +25,7 @@ mc::RunStatus to_engine_status(hale::sim::RunStatus s) {
 }
 
 // Nominal values of "scenario.", "aircraft." (and its referenced files) and "fcs." paths.
-hale::mc::NominalLookup nominal_lookup(const std::string& scenario_file) {
+hale::NominalLookup nominal_lookup(const std::string& scenario_file) {
   const YAML::Node scenario = hale::load_yaml_file(scenario_file);
   const hale::YamlMap top(scenario, scenario_file);
   const std::string aircraft_file = top.file_path("aircraft");

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "common/error.hpp"
@@ -395,6 +396,7 @@ AnalysisResult analyse_once(const AnalysisProblem& p) {
       seed[j] = std::clamp(seed[j], box[j].lower, box[j].upper);
     initial.push_back(seed);
   }
+  const bool seeded = !initial.empty();  // initial.front() is a seed
   if (std::find(initial.begin(), initial.end(), best_theta) == initial.end())
     initial.push_back(best_theta);
   SearchStart final_start;
@@ -404,7 +406,15 @@ AnalysisResult analyse_once(const AnalysisProblem& p) {
   if (!box.empty()) {
     LshadeOptions lo = p.settings.optimizer;
     if (!p.settings.seeds.empty()) lo.stall_generations = lo.seeded_stall_generations;
-    LshadeResult opt = lshade_minimize(objective, box, lo, initial);
+    LshadeResult opt;
+    if (p.settings.seeded_polish_only && p.settings.polish && seeded) {
+      const LazyValue v = objective(initial.front(), LazyValue{});
+      opt.best_x = initial.front();
+      opt.best_value = v.beats ? v.value : std::numeric_limits<double>::infinity();
+      opt.best_aux = v.aux;
+      opt.evaluations = 1;
+    }
+    if (!std::isfinite(opt.best_value)) opt = lshade_minimize(objective, box, lo, initial);
     out.optimizer_solves = member_solves.load();
     if (p.settings.polish) {
       // Compass search in the search coordinates (log scales: large relative changes) and in
@@ -416,7 +426,7 @@ AnalysisResult analyse_once(const AnalysisProblem& p) {
       po.threads = p.settings.optimizer.threads;
       po.rel_tol = p.settings.polish_rel_tol;
       // Started from a seed that L-SHADE did not improve (a neighbouring optimum): smaller steps.
-      if (!initial.empty() && !p.settings.seeds.empty() && opt.best_x == initial.front())
+      if (seeded && opt.best_x == initial.front())
         po.initial_step *= 0.25;
       PolishObjective pobj;
       pobj.probe = [&](const std::vector<double>& theta, double level) {

@@ -90,9 +90,11 @@ LshadeResult lshade_minimize(const LazyObjective& objective, const std::vector<P
     pop[0].f = first[0].value;
     pop[0].aux = first[0].aux;
     std::size_t best = 0;
+    std::size_t evaluated = 1;  // members evaluated (fewer than the population after a Ctrl-C)
     const auto batch = static_cast<std::size_t>(std::max(opt.init_batch, 1));
     for (std::size_t b = 1; b < pop.size() && !interrupt_requested(); b += batch) {
       const std::size_t e = std::min(pop.size(), b + batch);
+      evaluated = e;
       std::vector<std::vector<double>> xs;
       for (std::size_t i = b; i < e; ++i) xs.push_back(pop[i].x);
       const LazyValue parent = pop[best].as_parent(pop[best]);
@@ -107,7 +109,7 @@ LshadeResult lshade_minimize(const LazyObjective& objective, const std::vector<P
       for (std::size_t i = b; i < e; ++i)
         if (pop[i].f < pop[best].f) best = i;
     }
-    result.evaluations += static_cast<int>(pop.size());
+    result.evaluations += static_cast<int>(evaluated);
   }
 
   const auto H = static_cast<std::size_t>(std::max(opt.memory_size, 1));

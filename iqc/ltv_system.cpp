@@ -81,4 +81,15 @@ StateSpaceSample LtvSystem::at(double t) const {
   return s;
 }
 
+SystemPages system_pages(const LtvSystem& system) {
+  SystemPages p;
+  for (const auto& s : system.samples()) {
+    p.a.push_back(s.A);
+    p.b.push_back(s.B);
+    p.c.push_back(s.C);
+    p.d.push_back(s.D);
+  }
+  return p;
+}
+
 }  // namespace hale::iqc

@@ -45,6 +45,13 @@ class LtvSystem {
   int nx_ = 0, nu_ = 0, ny_ = 0;
 };
 
+// The samples' matrices as four page lists in grid order: the layout of a system file's 3-D A, B,
+// C, D arrays and of the Python module's (samples, rows, cols) arrays.
+struct SystemPages {
+  std::vector<Eigen::MatrixXd> a, b, c, d;
+};
+SystemPages system_pages(const LtvSystem& system);
+
 // Interpolates one matrix series linearly (the same rule as LtvSystem::at).
 void interpolate(const std::vector<Eigen::MatrixXd>& series, std::size_t k, double w,
                  Eigen::MatrixXd& out);

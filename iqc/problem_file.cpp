@@ -134,20 +134,14 @@ void write_system_file(const std::string& path, const LtvSystem& sys) {
   for (std::size_t k = 0; k < sys.time_s().size(); ++k)
     t(static_cast<Eigen::Index>(k)) = sys.time_s()[k];
   mat.arrays["t"] = MatArray::from_matrix(t.transpose());
-  std::vector<Eigen::MatrixXd> A, B, C, D;
-  for (const auto& s : sys.samples()) {
-    A.push_back(s.A);
-    B.push_back(s.B);
-    C.push_back(s.C);
-    D.push_back(s.D);
-  }
+  const SystemPages pages = system_pages(sys);
   auto put = [&](const char* name, const std::vector<Eigen::MatrixXd>& v) {
     mat.arrays[name] = v.size() == 1 ? MatArray::from_matrix(v.front()) : MatArray::from_pages(v);
   };
-  put("A", A);
-  put("B", B);
-  put("C", C);
-  put("D", D);
+  put("A", pages.a);
+  put("B", pages.b);
+  put("C", pages.c);
+  put("D", pages.d);
   if (!sys.input_names.empty()) mat.strings["input_names"] = sys.input_names;
   if (!sys.output_names.empty()) mat.strings["output_names"] = sys.output_names;
   if (!sys.state_names.empty()) mat.strings["state_names"] = sys.state_names;
@@ -241,7 +235,8 @@ void read_bisection(const YamlMap& b, AnalysisSettings& s) {
 void read_optimizer(const YamlMap& o, AnalysisSettings& s, PdParameterisation& pd) {
   o.allow_only({"seed", "max_evaluations", "np_init_per_dim", "np_min", "p_best", "memory_size",
                 "archive_rate", "log10_range", "max_correlation", "stop_relative_spread",
-                "stall_generations", "seeded_stall_generations", "init_batch", "polish", "threads",
+                "stall_generations", "seeded_stall_generations", "seeded_polish_only", "init_batch",
+                "polish", "threads",
                 "lower_bound_samples", "restart_gap", "restarts"});
   LshadeOptions& l = s.optimizer;  // its defaults are the defaults of the keys
   l.seed = static_cast<std::uint64_t>(
@@ -260,6 +255,7 @@ void read_optimizer(const YamlMap& o, AnalysisSettings& s, PdParameterisation& p
       o.integer_in("seeded_stall_generations", 0, kMaxGenerations, l.seeded_stall_generations);
   l.init_batch = o.integer_in("init_batch", 1, kMaxInitBatch, l.init_batch);
   s.polish = o.flag("polish", s.polish);
+  s.seeded_polish_only = o.flag("seeded_polish_only", s.seeded_polish_only);
   s.lower_bound_samples =
       o.integer_in("lower_bound_samples", 0, kMaxLowerBoundSamples, s.lower_bound_samples);
   s.restart_gap = o.number_in("restart_gap", 0.0, 1e6, s.restart_gap);

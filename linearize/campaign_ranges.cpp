@@ -5,6 +5,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "common/dispersion.hpp"
 #include "common/error.hpp"
 
 namespace hale::linearize {
@@ -42,30 +43,10 @@ double factor_value(const models::UncertaintyFactors& u, DerivativeFactor f) {
   throw LogicError("unknown derivative factor");
 }
 
-std::pair<double, double> dispersion_range(const YamlMap& d, double nominal, const std::string& purpose) {
-  const std::string dist = d.text("distribution");
-  const std::string ref = d.text("reference", "absolute");
-  const auto value = [&](double x) {
-    if (ref == "offset") return nominal + x;
-    if (ref == "relative") return nominal * (1.0 + x);
-    return x;
-  };
-  const auto ordered = [](double a, double b) { return std::pair{std::min(a, b), std::max(a, b)}; };
-  if (dist == "uniform" || dist == "truncated_normal") return ordered(value(d.number("min")), value(d.number("max")));
-  if (dist == "fixed") return ordered(value(d.number("value")), value(d.number("value")));
-  if (dist == "discrete") {
-    const auto v = d.numbers("values");
-    if (v.empty()) d.fail("values", "[]", "at least one value");
-    double lo = value(v.front()), hi = lo;
-    for (double x : v) {
-      lo = std::min(lo, value(x));
-      hi = std::max(hi, value(x));
-    }
-    return {lo, hi};
-  }
-  d.fail("distribution", dist,
-         "a bounded distribution (uniform, truncated_normal, fixed, discrete) for " + d.text("key") + ": " +
-             purpose + " needs the range of its values");
+std::pair<double, double> dispersion_range(const YamlMap& d, double nominal,
+                                           const std::string& purpose) {
+  return bounded_value_range(parse_dispersion(d, [nominal](const std::string&) { return nominal; }),
+                             purpose);
 }
 
 std::vector<ParameterRange> campaign_parameter_ranges(const std::string& file,

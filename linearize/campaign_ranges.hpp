@@ -1,8 +1,8 @@
 #pragma once
 // What a Monte-Carlo campaign file tells the linear analysis about the set it must cover: the
 // range of values each dispersion can give (the wind scaling's gust energy and lowest airspeed,
-// the derivative factors' parameter channels). The campaign's own reader is in montecarlo/,
-// which this module may not use; this one reads only the `dispersions` list (docs/campaign-format.md).
+// the derivative factors' parameter channels). Each entry of the campaign's `dispersions` list is
+// read by the campaign's own reader (common/dispersion.hpp, docs/campaign-format.md).
 #include <string>
 #include <utility>
 #include <vector>
@@ -15,7 +15,8 @@ namespace hale::linearize {
 
 // [lowest, highest] value of one entry of `dispersions` about the nominal value of its key. An
 // unbounded distribution (normal) is an InputError naming the key, saying `purpose`.
-std::pair<double, double> dispersion_range(const YamlMap& dispersion, double nominal, const std::string& purpose);
+std::pair<double, double> dispersion_range(const YamlMap& dispersion, double nominal,
+                                           const std::string& purpose);
 
 // The aircraft's value of a derivative factor.
 double factor_value(const models::UncertaintyFactors& factors, DerivativeFactor factor);

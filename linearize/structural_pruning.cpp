@@ -22,10 +22,13 @@ RoundOffReport remove_round_off(PlantLinearization& lin, double ratio) {
       const auto sweep = [&](Eigen::MatrixXd& mm, const Eigen::VectorXd& sc) {
         for (Eigen::Index j = 0; j < mm.cols(); ++j) {
           const double rel = std::abs(mm(i, j)) * sc(j) / row;
-          if (mm(i, j) != 0.0 && rel < ratio) {
+          if (mm(i, j) == 0.0) continue;
+          if (rel < ratio) {
             mm(i, j) = 0.0;
             ++rep.entries_cleared;
             rep.largest_cleared = std::max(rep.largest_cleared, rel);
+          } else {
+            rep.smallest_kept = std::min(rep.smallest_kept, rel);
           }
         }
       };

@@ -9,6 +9,7 @@
 //
 // Finite differences leave round-off (about eps |f| / h) where the exact Jacobian is zero, so
 // remove_round_off() first clears plant entries that are negligible against their row.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -17,17 +18,22 @@
 
 namespace hale::linearize {
 
+inline constexpr double kRoundOffRatio = 1e-7;
+
 struct RoundOffReport {
   int entries_cleared = 0;
   double largest_cleared = 0.0;  // |entry| x its column scale / row scale
+  double smallest_kept = std::numeric_limits<double>::infinity();  // the same, of the entries kept
 };
 
 // Sets to zero every entry of A, B_u, B_d, C, D whose contribution at the scale of its state or
 // input (PlantLinearization::state_magnitude and input_magnitude) is below `ratio` times the
-// largest contribution in its row. The default 1e-9 lies far above the central difference's
-// round-off (1e-11) and far below physical couplings (the density gradient of altitude is 1e-4 per
-// metre).
-RoundOffReport remove_round_off(PlantLinearization& lin, double ratio = 1e-9);
+// largest contribution in its row. Measured along the shipped takeoff (9 to 11 m/s): round-off
+// reaches 1.2e-8 (the lateral-longitudinal entries of u' and r' at V_to = 10.75 m/s; along a
+// takeoff f(x) is not zero and its terms cancel), the smallest physical contributions are 6e-7
+// (the modal response to forward speed) and 1e-6 (q' to altitude, the density gradient). The
+// default 1e-7 lies between; at 1e-9 the round-off at 10.75 m/s kept the lateral states coupled.
+RoundOffReport remove_round_off(PlantLinearization& lin, double ratio = kRoundOffRatio);
 
 // Indices of the states kept (ascending) for the union pattern of `models` (same state order).
 std::vector<int> structurally_needed_states(const std::vector<const StateSpace*>& models);

@@ -113,6 +113,7 @@ TakeoffAnalysis analyse_takeoff(const sim::Scenario& sc, const TakeoffAnalysisSe
     const RoundOffReport rep = remove_round_off(p, settings.round_off_ratio);
     r.round_off.entries_cleared += rep.entries_cleared;
     r.round_off.largest_cleared = std::max(r.round_off.largest_cleared, rep.largest_cleared);
+    r.round_off.smallest_kept = std::min(r.round_off.smallest_kept, rep.smallest_kept);
   }
   r.linearisation_s = seconds_since(lin_start);
 
@@ -204,7 +205,8 @@ nlohmann::json summary_json(const TakeoffAnalysis& a, const TakeoffAnalysisSetti
   j["jacobian"] = {{"method", "central differences"},
                    {"step_ratio", s.jacobian.step_ratio},
                    {"round_off_entries_cleared", a.round_off.entries_cleared},
-                   {"largest_cleared_relative", a.round_off.largest_cleared}};
+                   {"largest_cleared_relative", a.round_off.largest_cleared},
+                   {"smallest_kept_relative", a.round_off.smallest_kept}};
   j["states"] = {{"plant", a.plant.points.front().model.nx()},
                  {"closed_loop", a.loop_full.models.front().nx()},
                  {"analysis_channels_need", a.loop.models.front().nx()},

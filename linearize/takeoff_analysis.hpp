@@ -31,7 +31,7 @@ struct TakeoffAnalysisSettings {
   WindScalingSettings wind;
   double extra_sensor_delay_s = 0.0;
   JacobianOptions jacobian;
-  double round_off_ratio = 1e-9;
+  double round_off_ratio = kRoundOffRatio;
   // LFT channels after the disk's, one static real parameter each (analysis_loop.hpp).
   std::vector<ParameterRange> parameters;
   // nu of their static_real blocks in the problem file: 1, since constant D scalings (nu = 0,

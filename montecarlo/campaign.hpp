@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "common/dispersion.hpp"
 #include "common/input_file.hpp"
 #include "common/yaml_access.hpp"
-#include "montecarlo/dispersion.hpp"
 #include "montecarlo/run_interface.hpp"
 
 namespace hale::mc {

@@ -84,9 +84,4 @@ struct RunResult {
 
 using RunFunction = std::function<RunResult(const RunCase&)>;
 
-// Value of a data path ("aircraft.uncertainty.cm_q_factor") in the nominal data: checks that a
-// dispersion's key exists and gives the nominal for relative dispersions and bound checks. Throws
-// hale::InputError for an unknown path or a non-numeric value.
-using NominalLookup = std::function<double(const std::string& path)>;
-
 }  // namespace hale::mc

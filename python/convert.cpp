@@ -92,19 +92,13 @@ py::list to_list(const std::vector<std::string>& names) {
 }
 
 py::dict system_dict(const iqc::LtvSystem& system) {
-  std::vector<Eigen::MatrixXd> a, b, c, d;
-  for (const auto& s : system.samples()) {
-    a.push_back(s.A);
-    b.push_back(s.B);
-    c.push_back(s.C);
-    d.push_back(s.D);
-  }
+  const iqc::SystemPages pages = iqc::system_pages(system);
   py::dict out;
   out["time_s"] = to_array(system.time_s());
-  out["A"] = to_pages(a);
-  out["B"] = to_pages(b);
-  out["C"] = to_pages(c);
-  out["D"] = to_pages(d);
+  out["A"] = to_pages(pages.a);
+  out["B"] = to_pages(pages.b);
+  out["C"] = to_pages(pages.c);
+  out["D"] = to_pages(pages.d);
   out["state_names"] = to_list(system.state_names);
   out["input_names"] = to_list(system.input_names);
   out["output_names"] = to_list(system.output_names);

@@ -442,7 +442,11 @@ void write_report(const StudyConfig& c, const json& done, const json& claims,
   }
 
   if (done.contains("4-horizons")) {
-    r << "\n## Covered bounds over horizons (b = " << num(done["4-horizons"]["b"])
+    const std::string set = done["4-horizons"].value("set", "disk");
+    const std::string set_text =
+        set == "covered" ? "the covered set: the disk and the dispersed derivative factors"
+                         : "the disk alone, the paper's set";
+    r << "\n## Bounds over horizons (b = " << num(done["4-horizons"]["b"]) << ", " << set_text
       << ")\n\n| T after release [s] | bound [m] |\n|---|---|\n";
     for (const json& h : done["4-horizons"]["records"])
       r << "| " << num(h["horizon_s"]) << " | " << num(h["bound_m"]) << " |\n";
@@ -453,7 +457,8 @@ void write_report(const StudyConfig& c, const json& done, const json& claims,
       for (const json& v : cover["grid"]) grid += (grid.empty() ? "" : ", ") + num(v, 5);
       r << "\nThe envelope covering the campaign's `" << key << "` in [" << num(cover["low"])
         << ", " << num(cover["high"])
-        << "]: the largest bound (the paper's set) about the trajectories of the grid " << key
+        << "]: the largest bound (" << (set == "covered" ? "the covered set" : "the paper's set")
+        << ") about the trajectories of the grid " << key
         << " = " << grid
         << ", plus the largest nonlinear trajectory difference over that range and the corners of "
            "the derivative "

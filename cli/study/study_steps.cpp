@@ -13,6 +13,7 @@
 #include <numbers>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 #include "cli/search_space.hpp"
 #include "cli/takeoff_binding.hpp"
@@ -99,6 +100,19 @@ StudyProblems split_problem(iqc::AnalysisProblem covered) {
   out.covered = std::move(covered);
   return out;
 }
+// The envelope's set: the covered one where step 2 wrote parameter channels, else the disk. Its
+// analyses start at a neighbouring problem's optimum and only polish from there
+// (optimizer.seeded_polish_only): a covered analysis from scratch costs about ten disk ones (11
+// multiplier variables against 3), and the envelope needs one per horizon and trajectory.
+iqc::AnalysisProblem envelope_problem(const StudyProblems& problems) {
+  iqc::AnalysisProblem p = problems.has_parameters ? problems.covered : problems.disk;
+  p.settings.seeded_polish_only = true;
+  return p;
+}
+const char* envelope_set(const StudyProblems& problems) {
+  return problems.has_parameters ? "covered" : "disk";
+}
+
 StudyProblems load_problems_from(const std::string& file, const StepContext& x) {
   return split_problem(load_problem_file(file, x));
 }
@@ -393,30 +407,15 @@ struct DispersedValue {
 bool dispersed_range(const StudyConfig& c, const std::string& key, DispersedValue& out) {
   const mc::Campaign campaign =
       mc::load_campaign(c.campaign_file, cli::bind_takeoff(c.scenario_file).nominal);
-  for (const mc::Dispersion& d : campaign.dispersions) {
+  for (const Dispersion& d : campaign.dispersions) {
     if (d.key != key) continue;
     out.nominal = d.nominal;
-    switch (d.distribution) {
-      case mc::Distribution::kUniform:
-      case mc::Distribution::kTruncatedNormal:
-        out.low = std::min(d.to_value(d.min), d.to_value(d.max));
-        out.high = std::max(d.to_value(d.min), d.to_value(d.max));
-        return true;
-      case mc::Distribution::kDiscrete:
-        out.low = out.high = d.to_value(d.values.front());
-        for (double v : d.values) {
-          out.low = std::min(out.low, d.to_value(v));
-          out.high = std::max(out.high, d.to_value(v));
-        }
-        return true;
-      case mc::Distribution::kFixed:
-        out.low = out.high = d.to_value(d.value);
-        return true;
-      case mc::Distribution::kNormal:
-        throw InputError(c.file, "iqc.trajectory_cover.key", key,
-                         "a key the campaign disperses over a bounded range (" + c.campaign_file +
-                             " draws it from an unbounded normal)");
-    }
+    if (d.distribution == Distribution::kNormal)
+      throw InputError(c.file, "iqc.trajectory_cover.key", key,
+                       "a key the campaign disperses over a bounded range (" + c.campaign_file +
+                           " draws it from an unbounded normal)");
+    std::tie(out.low, out.high) = value_range(d);
+    return true;
   }
   return false;
 }
@@ -534,6 +533,24 @@ double neighbour_difference(const json& a, const json& b) {
   return worst;
 }
 
+// The bounds at c.horizon_bound over the horizons of the nominal trajectory, longest first, each
+// analysis started at the optimum of the horizon after it and the longest at `theta` (the design's
+// optimum: the same problem when the horizon bound is the design b). Neighbouring horizons have
+// neighbouring optima, so the polish alone goes a short way each time; started from the longest
+// horizon's optimum, the shortest took five times the solves (1574 against 324). One after
+// another, each analysis with every thread of the study.
+json chained_horizon_records(const StudyConfig& c, const StepContext& x,
+                             const iqc::AnalysisProblem& p, const json& theta) {
+  std::vector<json> found(c.horizons_s.size());
+  json seed = theta;
+  for (std::size_t k = c.horizons_s.size(); k-- > 0;) {
+    found[k] = bound_record(p, c.horizon_bound, *x.log, p.horizon.t0_s + c.horizons_s[k], seed);
+    found[k]["horizon_s"] = c.horizons_s[k];
+    if (found[k]["feasible"].get<bool>()) seed = found[k]["theta"];
+  }
+  return json(found);
+}
+
 // The bounds over the horizons about the trajectory at `value` of the covered key, as the
 // linearisation step makes them, seeded with a neighbour's multipliers; written to `dir`.
 json trajectory_records(const StudyConfig& c, const StepContext& x, const std::string& key,
@@ -549,7 +566,8 @@ json trajectory_records(const StudyConfig& c, const StepContext& x, const std::s
     return json();
   }
   linearize::write_takeoff_analysis(a, s, dir);
-  return horizon_records(c, x, load_problems_from(dir + "/problem.yaml", x).disk, seeds);
+  return horizon_records(c, x, envelope_problem(load_problems_from(dir + "/problem.yaml", x)),
+                         seeds);
 }
 
 // The envelope's cover of a dispersed trajectory value (c.trajectory_cover): the bounds over the
@@ -655,12 +673,15 @@ void check_study_inputs(const StudyConfig& c) {
 
 json step_horizons(const StudyConfig& c, const StepContext& x) {
   const auto t0 = std::chrono::steady_clock::now();
-  // The envelope's bounds are the disk's: a covered bound costs about ten times a disk bound (its
-  // multiplier has 11 variables against 3), and the envelope needs one per horizon and trajectory.
   const StudyProblems problems = load_problems(x);
-  const json records = horizon_records(c, x, problems.disk);
+  const json bounds = x.done->value("3-bounds", json::object());
+  const json design =
+      bounds.value(problems.has_parameters ? "design_covered" : "design", json::object());
+  const json records =
+      chained_horizon_records(c, x, envelope_problem(problems), design.value("theta", json()));
   write_records_csv(x.dir + "/horizons.csv", records);
   json j;
+  j["set"] = envelope_set(problems);
   j["b"] = c.horizon_bound;
   j["release_s"] = problems.disk.horizon.t0_s;
   j["records"] = records;

@@ -161,7 +161,11 @@ TEST(Study, ReducedStudyHoldsItsClaimsAndWritesConsistentFigureData) {
   const auto hz = read_rows(dir + "/4-horizons/horizons.csv");
   ASSERT_EQ(hz.size(), 5u);
   EXPECT_LT(hz[0][4], hz[4][4]);
-  EXPECT_NEAR(hz[4][4], steps["3-bounds"]["design"]["bound_m"].get<double>(), 1e-3 * hz[4][4]);
+  // The envelope's set is the covered one (the study has parameter channels): its last horizon is
+  // the covered design problem, its analysis started at that problem's optimum and polished.
+  ASSERT_EQ(steps["4-horizons"]["set"], "covered");
+  EXPECT_NEAR(hz[4][4], steps["3-bounds"]["design_covered"]["bound_m"].get<double>(),
+              1e-3 * hz[4][4]);
   // Fig. 9a data: an empirical CDF of the 24 runs: k/n at the sorted values, the band around it.
   const auto cdf = read_rows(dir + "/6-montecarlo/cdf.csv");
   ASSERT_EQ(cdf.size(), 24u);

@@ -441,5 +441,24 @@ TEST(Lshade, BothSearchesStopSoonAfterCtrlC) {
   InterruptGuard::reset();
 }
 
+// A Ctrl-C during the initial population: the members after it are never evaluated, and the
+// count says so (it used to add the whole population).
+TEST(Lshade, CtrlCInTheInitialPopulationCountsOnlyWhatWasEvaluated) {
+  const auto f = shifted_sphere({0.5, -0.5, 0.25});
+  InterruptGuard guard;
+  InterruptGuard::reset();
+  std::atomic<long> evaluated{0};
+  const Function raising = [&](const Point& x) {
+    if (evaluated.fetch_add(1) + 1 == 10) std::raise(SIGINT);
+    return f(x);
+  };
+  const LshadeResult g = lshade_minimize(lazy(raising), box(3, -2.0, 2.0), full_budget(20000, 5));
+  EXPECT_TRUE(interrupt_requested());
+  EXPECT_LT(evaluated.load(), 54) << "the initial population (18 D = 54) went on after Ctrl-C";
+  EXPECT_EQ(g.evaluations, evaluated.load());
+  EXPECT_EQ(g.best_value, f(g.best_x));
+  InterruptGuard::reset();
+}
+
 }  // namespace
 }  // namespace hale::iqc

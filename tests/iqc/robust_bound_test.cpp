@@ -304,6 +304,51 @@ TEST(RobustBound, StuckOptimiserIsRestartedAndReported) {
   EXPECT_LE(fine.gamma, fine.sampled_lower * (1.0 + stuck.settings.restart_gap));
 }
 
+// optimizer.seeded_polish_only (the study's envelope): started at the optimum of a neighbouring
+// problem, the polish alone does at least as well as the full search (L-SHADE and polish), within
+// the search resolution, for fewer solves, and its bound stays above every sampled member of the
+// set; a seed with no feasible gamma falls back to L-SHADE.
+TEST(RobustBound, SeededPolishOnlyReachesTheFullSearchOptimum) {
+  const AnalysisResult full = analyse(problem(0.5));
+  const AnalysisResult neighbour = analyse(problem(0.45));
+  ASSERT_TRUE(full.feasible && neighbour.feasible);
+  AnalysisProblem p = problem(0.5);
+  p.settings.seeded_polish_only = true;
+  p.settings.seeds = {neighbour.theta};
+  const AnalysisResult warm = analyse(p);
+  ASSERT_TRUE(warm.feasible) << warm.reason;
+  EXPECT_EQ(warm.optimizer_evaluations, 1) << "a population was drawn";
+  EXPECT_EQ(warm.optimizer_generations, 0);
+  EXPECT_LE(warm.gamma, full.gamma * (1.0 + 1e-3));
+  EXPECT_GE(warm.gamma, warm.sampled_lower * (1.0 - kSolverSlack));
+  EXPECT_LT(warm.riccati_solves, full.riccati_solves);
+  std::printf("[ measured ] polish from the b = 0.45 optimum: gamma %.7g (full search %.7g), "
+              "%ld solves (full search %ld)\n",
+              warm.gamma, full.gamma, warm.riccati_solves, full.riccati_solves);
+
+  // A multiplier with no feasible gamma (the box's corners, tried in turn), as the seed.
+  const std::vector<ParameterSpec> box = p.uncertainty.parameters();
+  const LtvSystem H = extended_system(p);
+  std::vector<double> infeasible;
+  for (unsigned corner = 0; corner < (1U << box.size()) && infeasible.empty(); ++corner) {
+    std::vector<double> theta(box.size());
+    for (std::size_t j = 0; j < box.size(); ++j)
+      theta[j] = ((corner >> j) & 1U) != 0 ? box[j].upper : box[j].lower;
+    if (!gain_for_multiplier(p, H, theta, 0.0, 1.0, {1e-3, 1e6, 200}).feasible) infeasible = theta;
+  }
+  ASSERT_FALSE(infeasible.empty()) << "no corner of the box is infeasible";
+  p.settings.seeds = {infeasible};
+  const AnalysisResult fallback = analyse(p);
+  ASSERT_TRUE(fallback.feasible) << fallback.reason;
+  EXPECT_GT(fallback.optimizer_evaluations, 1) << "L-SHADE did not take over";
+  EXPECT_GE(fallback.gamma, fallback.sampled_lower * (1.0 - kSolverSlack));
+  // Another population than the full search's (its first member is the seed): the same optimum
+  // to within what the optimiser reaches across seeds.
+  EXPECT_NEAR(fallback.gamma, full.gamma, 5e-3 * full.gamma);
+  std::printf("[ measured ] from an infeasible seed: gamma %.7g, %d evaluations\n", fallback.gamma,
+              fallback.optimizer_evaluations);
+}
+
 // 100000 threads (beyond what the OpenMP runtime can create) are bounded by the members and the
 // processors: the same bound as one thread.
 TEST(RobustBound, AbsurdThreadCountIsBounded) {

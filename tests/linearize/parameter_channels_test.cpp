@@ -134,6 +134,14 @@ TEST(ParameterChannels, AnUnboundedDispersionOrAnUncoveredFactorIsBadInput) {
                     "min: -0.1, max: 0.1}\n"));
   EXPECT_NE(stiffness.find("aircraft.uncertainty.stiffness_factor"), std::string::npos) << stiffness;
   EXPECT_NE(stiffness.find("parameter channels carry"), std::string::npos) << stiffness;
+  // The campaign's own checks hold here too (one reader): a range that excludes the nominal factor
+  // (1.05 to 1.15 of 1) is refused, as `hale mc` refuses it, instead of being covered as given.
+  const std::string off_nominal =
+      message(write("off_nominal.yaml",
+                    "  - {key: aircraft.uncertainty.cm_q_factor, distribution: uniform, reference: relative, "
+                    "min: 0.05, max: 0.15}\n"));
+  EXPECT_NE(off_nominal.find("contain the nominal"), std::string::npos) << off_nominal;
+  EXPECT_NE(off_nominal.find("dispersions.0"), std::string::npos) << off_nominal;
 }
 
 }  // namespace

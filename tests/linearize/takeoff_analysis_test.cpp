@@ -171,5 +171,30 @@ TEST(TakeoffAnalysis, WindNormCoversEveryGustOfTheCampaign) {
     }
 }
 
+
+// Symmetric flight decouples the lateral states exactly, at every take-off airspeed of the
+// campaign's range; the round-off of the finite differences must not couple them. At 10.75 m/s
+// it did (entries of 1.2e-8 of their rows survived the former threshold 1e-9): 57 states were
+// kept instead of 28, and the reduced model's error rose from 0.4 % to 2.4 %.
+TEST(TakeoffAnalysis, NoLateralStateSurvivesAtAnyTakeoffAirspeed) {
+  std::size_t kept_at_nominal = 0;
+  for (const double v : {10.0, 10.75, 9.0, 11.0}) {
+    TakeoffAnalysisSettings s;
+    s.order = 12;
+    s.wind.campaign_file = campaign_for_scenario(takeoff_file());
+    const TakeoffAnalysis a = analyse_takeoff(
+        sim::load_scenario(takeoff_file(), {{"scenario.initial.veas_mps", std::to_string(v)}}), s);
+    ASSERT_TRUE(a.ok) << a.reason;
+    const auto& names = a.loop.models.front().state_names;
+    for (const auto& name : names)
+      for (const char* lateral : {"y_e_m", "roll_rad", "yaw_rad", "v_b_mps", "p_radps", "r_radps",
+                                  "aileron", "rudder", "roll_rate", "yaw_rate"})
+        EXPECT_EQ(name.find(lateral), std::string::npos) << name << " at " << v << " m/s";
+    if (v == 10.0) kept_at_nominal = names.size();
+    EXPECT_EQ(names.size(), kept_at_nominal) << "at " << v << " m/s";
+    EXPECT_LT(a.reduction_d.relative_final, 0.01) << "at " << v << " m/s";
+  }
+}
+
 }  // namespace
 }  // namespace hale::linearize

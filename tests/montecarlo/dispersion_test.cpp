@@ -1,11 +1,12 @@
 // Dispersions against the closed forms of their distributions, and the campaign file's errors.
-#include "montecarlo/dispersion.hpp"
+#include "common/dispersion.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <tuple>
 
 #include "common/error.hpp"
 #include "montecarlo/campaign.hpp"
@@ -214,18 +215,16 @@ TEST(Sampling, ShippedTakeoffCampaignMatchesThePaper) {
                                    testing::synthetic_nominal);
   EXPECT_EQ(c.runs, 1000);
   ASSERT_EQ(c.dispersions.size(), 5u);
-  double lo = 0.0;
-  double hi = 0.0;
-  value_range(c.dispersions[0], lo, hi);  // V_to +- 1 m/s
+  auto [lo, hi] = value_range(c.dispersions[0]);  // V_to +- 1 m/s
   EXPECT_DOUBLE_EQ(lo, 9.0);
   EXPECT_DOUBLE_EQ(hi, 11.0);
   for (int i : {1, 2}) {  // C_m_alpha, C_m_q: +- 15 % at 3 sigma
-    value_range(c.dispersions[static_cast<std::size_t>(i)], lo, hi);
+    std::tie(lo, hi) = value_range(c.dispersions[static_cast<std::size_t>(i)]);
     EXPECT_DOUBLE_EQ(lo, 0.85);
     EXPECT_DOUBLE_EQ(hi, 1.15);
     EXPECT_DOUBLE_EQ(3.0 * c.dispersions[static_cast<std::size_t>(i)].sigma, 0.15);
   }
-  value_range(c.dispersions[3], lo, hi);  // H in [5, 35] m; 2 H_max = V_to * 7 s
+  std::tie(lo, hi) = value_range(c.dispersions[3]);  // H in [5, 35] m; 2 H_max = V_to * 7 s
   EXPECT_DOUBLE_EQ(lo, 5.0);
   EXPECT_DOUBLE_EQ(hi, 10.0 * 7.0 / 2.0);
   // Both gust directions, equally likely: of 1000 runs, the downdrafts lie within 4 binomial

@@ -1,4 +1,4 @@
-#include "montecarlo/dispersion.hpp"
+#include "common/dispersion.hpp"
 
 #include <boost/math/distributions/normal.hpp>
 
@@ -9,7 +9,7 @@
 
 #include "common/error.hpp"
 
-namespace hale::mc {
+namespace hale {
 namespace {
 
 std::string number_text(double v) {
@@ -101,37 +101,44 @@ double Dispersion::to_value(double x) const {
   return x;
 }
 
-void value_range(const Dispersion& d, double& lo, double& hi) {
+std::pair<double, double> value_range(const Dispersion& d) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   switch (d.distribution) {
     case Distribution::kUniform:
     case Distribution::kTruncatedNormal:
-      lo = std::min(d.to_value(d.min), d.to_value(d.max));
-      hi = std::max(d.to_value(d.min), d.to_value(d.max));
-      return;
+      return {std::min(d.to_value(d.min), d.to_value(d.max)),
+              std::max(d.to_value(d.min), d.to_value(d.max))};
     case Distribution::kNormal:
-      lo = -kInf;
-      hi = kInf;
-      return;
+      return {-kInf, kInf};
     case Distribution::kFixed:
-      lo = hi = d.to_value(d.value);
-      return;
+      return {d.to_value(d.value), d.to_value(d.value)};
     case Distribution::kDiscrete: {
-      lo = kInf;
-      hi = -kInf;
+      double lo = kInf;
+      double hi = -kInf;
       for (const double v : d.values) {
         lo = std::min(lo, d.to_value(v));
         hi = std::max(hi, d.to_value(v));
       }
-      return;
+      return {lo, hi};
     }
   }
+  throw LogicError("unknown distribution");
+}
+
+std::pair<double, double> bounded_value_range(const Dispersion& d, const std::string& purpose) {
+  if (d.distribution == Distribution::kNormal)
+    throw InputError(d.file, d.entry.empty() ? "distribution" : d.entry + ".distribution", "normal",
+                     "a bounded distribution (uniform, truncated_normal, fixed, discrete) for " +
+                         d.key + ": " + purpose + " needs the range of its values");
+  return value_range(d);
 }
 
 Dispersion parse_dispersion(const YamlMap& e, const NominalLookup& nominal) {
   e.allow_only({"key", "distribution", "reference", "min", "max", "mean", "sigma", "value",
                 "values", "weights"});
   Dispersion d;
+  d.file = e.file();
+  d.entry = e.path();
   d.key = e.text("key");
   const bool known_document = d.key.rfind("aircraft.", 0) == 0 || d.key.rfind("fcs.", 0) == 0 ||
                               d.key.rfind("scenario.", 0) == 0;
@@ -188,9 +195,7 @@ Dispersion parse_dispersion(const YamlMap& e, const NominalLookup& nominal) {
   }
 
   if (has_bounds) {
-    double lo = 0.0;
-    double hi = 0.0;
-    value_range(d, lo, hi);
+    const auto [lo, hi] = value_range(d);
     if (d.nominal < lo || d.nominal > hi)
       e.fail("min", number_text(d.min),
              "bounds whose values [" + number_text(lo) + ", " + number_text(hi) +
@@ -226,4 +231,4 @@ double sample(const Dispersion& d, RandomEngine& engine) {
   return d.nominal;
 }
 
-}  // namespace hale::mc
+}  // namespace hale

@@ -1,15 +1,23 @@
 #pragma once
 // A dispersion: how one data value varies over a campaign. The distribution's parameters are given
 // either as values (absolute), as offsets added to the nominal, or as fractions of the nominal
-// (relative: value = nominal * (1 + x)). See docs/campaign-format.md.
+// (relative: value = nominal * (1 + x)). See docs/campaign-format.md. Read here once for the
+// campaign that samples it (montecarlo/) and for the analyses that must cover its range
+// (linearize/, the study).
+#include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/random.hpp"
 #include "common/yaml_access.hpp"
-#include "montecarlo/run_interface.hpp"
 
-namespace hale::mc {
+namespace hale {
+
+// Value of a data path ("aircraft.uncertainty.cm_q_factor") in the nominal data: checks that a
+// dispersion's key exists and gives the nominal for relative dispersions and bound checks. Throws
+// hale::InputError for an unknown path or a non-numeric value.
+using NominalLookup = std::function<double(const std::string& path)>;
 
 enum class Distribution { kUniform, kNormal, kTruncatedNormal, kFixed, kDiscrete };
 enum class Reference { kAbsolute, kOffset, kRelative };
@@ -27,6 +35,8 @@ struct Dispersion {
   double value = 0.0;           // fixed
   std::vector<double> values;   // discrete
   std::vector<double> weights;  // discrete, normalised to sum 1 (equal if not given)
+  std::string file;             // where it was read, for errors about it
+  std::string entry;            // its key path in that file ("dispersions.2")
 
   // Parameter x (in reference units) -> data value.
   [[nodiscard]] double to_value(double x) const;
@@ -46,6 +56,10 @@ double normal_cdf(double z);
 double normal_quantile(double p);
 
 // The interval [lo, hi] in data values where samples can fall (infinite for the normal).
-void value_range(const Dispersion& d, double& lo, double& hi);
+std::pair<double, double> value_range(const Dispersion& d);
 
-}  // namespace hale::mc
+// The same for an analysis that must cover every value: an unbounded distribution (normal) is an
+// InputError naming the entry, saying that `purpose` needs the range of its values.
+std::pair<double, double> bounded_value_range(const Dispersion& d, const std::string& purpose);
+
+}  // namespace hale
