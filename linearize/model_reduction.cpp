@@ -118,14 +118,22 @@ std::vector<StateGroup> state_groups(const LtvModel& model) {
   return groups;
 }
 
-ReductionPlan plan_reduction(const LtvModel& model, int order) {
+namespace {
+
+bool stable_at_every_time(const LtvModel& model, const std::vector<int>& states) {
+  for (const auto& m : model.models)
+    if (!stable_block(sub(m.a, states, states))) return false;
+  return true;
+}
+
+// Groups in the order given, each residualisable on its own, while the order exceeds `order`;
+// with `check_each`, a group is taken only if the joint fast block stays stable at every grid
+// time with it.
+ReductionPlan pick_groups(const LtvModel& model, const std::vector<StateGroup>& groups, int order,
+                          bool check_each) {
   ReductionPlan plan;
   plan.requested_order = order;
   const int n = model.models.front().nx();
-  std::vector<StateGroup> groups = state_groups(model);
-  std::sort(groups.begin(), groups.end(),
-            [](const StateGroup& a, const StateGroup& b) { return a.speed_radps > b.speed_radps; });
-  std::vector<bool> fast(static_cast<std::size_t>(n), false);
   int count = n;
   for (const auto& g : groups) {
     if (count <= order) break;
@@ -133,22 +141,32 @@ ReductionPlan plan_reduction(const LtvModel& model, int order) {
     std::vector<int> trial = plan.fast;
     trial.insert(trial.end(), g.states.begin(), g.states.end());
     std::sort(trial.begin(), trial.end());
-    // The joint fast block must stay stable at every grid time.
-    bool ok = true;
-    for (const auto& m : model.models)
-      if (!stable_block(sub(m.a, trial, trial))) {
-        ok = false;
-        break;
-      }
-    if (!ok) continue;
+    if (check_each && !stable_at_every_time(model, trial)) continue;
     plan.fast = trial;
     plan.residualised_groups.push_back(g.name);
     count -= static_cast<int>(g.states.size());
   }
+  std::vector<bool> fast(static_cast<std::size_t>(n), false);
   for (int i : plan.fast) fast[static_cast<std::size_t>(i)] = true;
   for (int i = 0; i < n; ++i)
     if (!fast[static_cast<std::size_t>(i)]) plan.slow.push_back(i);
   plan.achieved_order = static_cast<int>(plan.slow.size());
+  return plan;
+}
+
+}  // namespace
+
+ReductionPlan plan_reduction(const LtvModel& model, int order) {
+  std::vector<StateGroup> groups = state_groups(model);
+  std::sort(groups.begin(), groups.end(),
+            [](const StateGroup& a, const StateGroup& b) { return a.speed_radps > b.speed_radps; });
+  // What residualisation needs is a stable (so invertible) joint fast block at every grid time.
+  // The groups are taken fastest first and the joint block is checked once; only if it fails are
+  // they taken again one at a time, with the joint block checked after each. (Checking after
+  // each group always cost one eigenvalue problem of the growing block per group and grid time:
+  // with the unsteady aerodynamics' lag states, 41 % of the 173 s of `hale linearize --order 12`.)
+  ReductionPlan plan = pick_groups(model, groups, order, false);
+  if (!stable_at_every_time(model, plan.fast)) plan = pick_groups(model, groups, order, true);
   return plan;
 }
 

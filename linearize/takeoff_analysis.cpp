@@ -12,6 +12,7 @@
 #include "common/error.hpp"
 #include "common/timing.hpp"
 #include "linearize/export.hpp"
+#include "linearize/mirror_lags.hpp"
 #include "linearize/modal_analysis.hpp"
 #include "models/atmosphere.hpp"
 #include "sim/trim.hpp"
@@ -109,7 +110,9 @@ TakeoffAnalysis analyse_takeoff(const sim::Scenario& sc, const TakeoffAnalysisSe
     r.reason = r.plant.reason;
     return r;
   }
+  const MirrorLags mirror = mirror_lags(*sc.aircraft, dyn.layout());
   for (auto& p : r.plant.points) {
+    to_mirror_coordinates(p, mirror);
     const RoundOffReport rep = remove_round_off(p, settings.round_off_ratio);
     r.round_off.entries_cleared += rep.entries_cleared;
     r.round_off.largest_cleared = std::max(r.round_off.largest_cleared, rep.largest_cleared);

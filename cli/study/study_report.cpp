@@ -413,9 +413,12 @@ void write_report(const StudyConfig& c, const json& done, const json& claims,
          "with the paper's wind "
          "scaling is gamma times the Eq. 17 energy used as the wind's norm, as the paper scales "
          "its input "
-         "(docs/study.md). The envelope's bounds are the paper's set about every trajectory of its "
-         "grid; the derivative "
-         "factors enter it only through the trajectory term.\n\n";
+         "(docs/study.md). The envelope's bounds are "
+      << (done.contains("4-horizons") && done["4-horizons"].value("set", "disk") == "covered"
+              ? "the covered set's about every trajectory of its grid, plus the trajectory term"
+              : "the paper's set about every trajectory of its grid; the derivative factors "
+                "enter it only through the trajectory term")
+      << ".\n\n";
   }
   r << "## Claims\n\n| claim | holds | detail |\n|---|---|---|\n";
   for (const json& cl : claims) {
@@ -534,8 +537,8 @@ void write_report(const StudyConfig& c, const json& done, const json& claims,
         r << "| " << name << " | " << cell(params) << " | " << num(v["lower_m"], 5) << " | "
           << (v.value("covered", false)
                   ? "the covering envelope at T, " + num(v["covered_envelope_at_end_m"], 5) + " m"
-                  : std::string("no bound yet (the covered bound is about the nominal trajectory, "
-                                "the envelope's bounds are the disk's)"))
+                  : std::string("no bound yet (the envelope's set does not cover every "
+                                "parameter varied)"))
           << " |\n";
       }
     }

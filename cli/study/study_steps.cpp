@@ -828,6 +828,21 @@ double covered_envelope_at_end(const StepContext& x) {
   return last["bound_m"].get<double>() + term(term.size() - 1);
 }
 
+// Whether the envelope's set covers every parameter a search varied: the envelope's dispersed
+// key, and the derivative factors of its set when that is the covered one.
+bool envelope_covers_parameters(const StudyConfig& c, const StepContext& x, const json& params) {
+  const json hz = x.done->value("4-horizons", json::object());
+  const bool covered_set = hz.value("set", "disk") == "covered";
+  const json factors =
+      x.done->value("3-bounds", json::object()).value("covered_parameters", json::array());
+  for (const json& q : params) {
+    const std::string key = q["key"];
+    const bool factor = std::find(factors.begin(), factors.end(), json(key)) != factors.end();
+    if (key != c.trajectory_cover && !(covered_set && factor)) return false;
+  }
+  return true;
+}
+
 double number_or_nan(const json& v) { return v.is_null() ? std::nan("") : v.get<double>(); }
 
 // The largest |dh(t_end)| of the campaign, or NaN.
@@ -936,8 +951,8 @@ json step_lower_bounds(const StudyConfig& c, const StepContext& x) {
   rows.push_back(sandwich_row(design, "nominal", mc_worst));
   for (const auto& l : design.nonlinear->log) log << "      " << l << "\n";
 
-  // With the covered dispersion (against the envelope that covers it, at T) and with every
-  // campaign parameter (reported: the aerodynamic factors are not covered by a bound yet).
+  // With the covered dispersion and with every campaign parameter, against the envelope that
+  // covers them at T (where it does).
   json varied = json::object();
   for (const bool all : {false, true}) {
     if (!all && c.trajectory_cover.empty()) continue;
@@ -946,12 +961,11 @@ json step_lower_bounds(const StudyConfig& c, const StepContext& x) {
         << (all ? "every campaign parameter" : c.trajectory_cover) << "\n";
     json v = varied_search(c, design_settings, *design.nonlinear, all, x.dir + "/worst-" + name);
     // The covering envelope at T (the bounds about the grid of the covered dispersion plus the
-    // trajectory term) covers the search that varies that dispersion. Its bounds are the disk's,
-    // so it does not cover the derivative factors' effect on the wind's response: the search with
-    // every parameter has no bound yet.
+    // trajectory term) covers the search that varies that dispersion, and, when its bounds are the
+    // covered set's, also every derivative factor that set covers.
     const double covered = covered_envelope_at_end(x);
     v["covered_envelope_at_end_m"] = std::isfinite(covered) ? json(covered) : json(nullptr);
-    v["covered"] = !all;
+    v["covered"] = !all || envelope_covers_parameters(c, x, v["parameters"]);
     log << "      |dh(T)| = " << v["lower_m"].get<double>() << " m (" << v["simulations"]
         << " runs, " << v["seconds"] << " s)\n";
     varied[name] = v;

@@ -17,12 +17,13 @@
 namespace hale::testing {
 namespace {
 
-// A small study: 16 runs, a two-point sweep, two horizons, no lower bounds (their regression is
-// not compared; tests/cli/study_test.cpp runs them).
+// A small study: 16 runs, a two-point sweep, two horizons about three trajectories (the nominal
+// and the ends of the airspeed range), no lower bounds (their regression is not compared;
+// tests/cli/study_test.cpp runs them and the refined airspeed grid).
 const std::string kSmall =
     " --config data/studies/takeoff.yaml --set monte_carlo.runs=16 --set iqc.bound_sweep.step=0.5"
-    " --set iqc.bound_sweep.stop=0.51 --set 'iqc.horizons_s=[5, 10]' --set "
-    "lower_bounds.enabled=false --quiet";
+    " --set iqc.bound_sweep.stop=0.51 --set 'iqc.horizons_s=[5, 10]'"
+    " --set iqc.trajectory_cover.grid_points=3 --set lower_bounds.enabled=false --quiet";
 
 // The study exits 1 if a claim fails; the comparison needs only a finished study.
 void run_study(const std::string& dir, const std::string& extra) {

@@ -232,5 +232,27 @@ TEST(Residualisation, UnsteadyLagsGroupBySurfaceAndLag) {
   EXPECT_EQ(got, expected);
 }
 
+
+// Two groups each stable alone whose joint block is not (A_ff = [-2 3; 3 -1.5] has the eigenvalue
+// (-3.5 + sqrt(36.25)) / 2 = 1.26 > 0): the plan takes the faster one and leaves the other, so
+// the block it residualises stays invertible and stable at every grid time.
+TEST(Residualisation, GroupsWhoseJointBlockIsUnstableAreNotBothResidualised) {
+  StateSpace m;
+  m.a = (Eigen::MatrixXd(3, 3) << -2.0, 3.0, 0.1, 3.0, -1.5, 0.1, 0.1, 0.1, -0.1).finished();
+  m.b = Eigen::MatrixXd::Ones(3, 1);
+  m.c = Eigen::MatrixXd::Ones(1, 3);
+  m.d = Eigen::MatrixXd::Zero(1, 1);
+  m.state_names = {"law.alpha", "law.beta", "plant.q_radps"};
+  m.input_names = {"u"};
+  m.output_names = {"y"};
+  LtvModel model;
+  model.time_s = {0.0, 1.0};
+  model.models = {m, m};
+  const ReductionPlan plan = plan_reduction(model, 1);
+  EXPECT_EQ(plan.residualised_groups, std::vector<std::string>{"law alpha"});
+  EXPECT_EQ(plan.fast, std::vector<int>{0});
+  EXPECT_EQ(plan.achieved_order, 2);
+}
+
 }  // namespace
 }  // namespace hale::linearize
