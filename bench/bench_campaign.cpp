@@ -4,10 +4,10 @@
 // 25-50 s here), so run it with --benchmark_repetitions=3 and quote the medians; the 2-thread
 // speed-up is the ratio of the two medians.
 #include <benchmark/benchmark.h>
-#include <sys/resource.h>
 
 #include <filesystem>
 #include <string>
+#include <sys/resource.h>
 
 #include "cli/takeoff_binding.hpp"
 #include "montecarlo/campaign.hpp"
@@ -24,7 +24,8 @@ double peak_rss_mb() {
 
 void BM_TakeoffCampaign(benchmark::State& state) {
   const std::string file = std::string(HALE_SOURCE_DIR) + "/data/campaigns/takeoff.yaml";
-  const hale::mc::CampaignBinding binding = hale::cli::bind_takeoff(hale::mc::scenario_file_of(file));
+  const hale::mc::CampaignBinding binding =
+      hale::cli::bind_takeoff(hale::mc::scenario_file_of(file));
   hale::mc::Campaign campaign = hale::mc::load_campaign(file, binding.nominal);
   hale::mc::record_data_files(campaign, binding);  // the fingerprint of `hale mc`
   campaign.runs = state.range(0);

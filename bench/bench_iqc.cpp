@@ -2,9 +2,9 @@
 // bound, a 12-point sweep over b, and single Riccati solves with each linear solver. Counters
 // report Riccati solves per bound and the time per solve. With HALE_IQC_BENCH_PROBLEM set to a
 // problem file (for the takeoff: `hale linearize --scenario data/scenarios/takeoff.yaml --out DIR
-// --order 12 --no-parameter-channels`, then DIR/problem.yaml) the same is measured on it, plus a 10-point horizon sweep
-// (T - t0 = 1..10 s). BM_TakeoffCoveredBound: the takeoff's covered and disk-only bounds at the
-// design b. Run: <build>/bench/bench_iqc --benchmark_min_time=0
+// --order 12 --no-parameter-channels`, then DIR/problem.yaml) the same is measured on it, plus a
+// 10-point horizon sweep (T - t0 = 1..10 s). BM_TakeoffCoveredBound: the takeoff's covered and
+// disk-only bounds at the design b. Run: <build>/bench/bench_iqc --benchmark_min_time=0
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -145,9 +145,11 @@ const hale::iqc::AnalysisProblem& takeoff_covered_problem() {
     hale::linearize::TakeoffAnalysisSettings s;
     s.order = 12;
     s.wind.campaign_file = src + "/data/campaigns/takeoff.yaml";
-    s.parameters = hale::linearize::campaign_parameter_ranges(s.wind.campaign_file, sc.aircraft->uncertainty);
+    s.parameters =
+        hale::linearize::campaign_parameter_ranges(s.wind.campaign_file, sc.aircraft->uncertainty);
     const auto a = hale::linearize::analyse_takeoff(sc, s);
-    const std::string dir = (std::filesystem::temp_directory_path() / "hale_bench_covered").string();
+    const std::string dir =
+        (std::filesystem::temp_directory_path() / "hale_bench_covered").string();
     hale::linearize::write_takeoff_analysis(a, s, dir);
     return hale::iqc::load_problem(dir + "/problem.yaml").problem;
   }();

@@ -18,7 +18,8 @@ hale::Overrides aero_overrides(const benchmark::State& state) {
 }
 
 void BM_RightHandSide(benchmark::State& state) {
-  const auto sc = hale::sim::load_scenario(path("data/scenarios/trim-hold.yaml"), aero_overrides(state));
+  const auto sc =
+      hale::sim::load_scenario(path("data/scenarios/trim-hold.yaml"), aero_overrides(state));
   const hale::sim::Dynamics d(sc.aircraft);
   const auto t = hale::sim::trim(d, {10.0, 100.0, 0.0});
   auto ctx = d.make_context();
@@ -77,6 +78,12 @@ void BM_TakeoffAero15s(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_TakeoffAero15s)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_TrimHold15s)->ArgsProduct({{0, 1, 2}, {1, 0}})->Args({3, 1})->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Takeoff15s)->ArgsProduct({{0, 1, 2}, {1, 0}})->Args({3, 1})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TrimHold15s)
+    ->ArgsProduct({{0, 1, 2}, {1, 0}})
+    ->Args({3, 1})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Takeoff15s)
+    ->ArgsProduct({{0, 1, 2}, {1, 0}})
+    ->Args({3, 1})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -87,8 +87,9 @@ int run_linearize(const std::vector<std::string>& args) {
               << a.reduction_d.full_envelope << " m per m/s*sqrt(s)\n";
   }
   for (const auto& c : a.parameters)
-    std::cout << "parameter channel aircraft.uncertainty." << hale::linearize::factor_name(c.factor) << "_factor in ["
-              << c.center - c.half_range << ", " << c.center + c.half_range << "]: static real delta, |delta| <= 1\n";
+    std::cout << "parameter channel aircraft.uncertainty." << hale::linearize::factor_name(c.factor)
+              << "_factor in [" << c.center - c.half_range << ", " << c.center + c.half_range
+              << "]: static real delta, |delta| <= 1\n";
   std::cout << "wind input " << a.wind.channel_name << ", ||d|| <= " << a.wind.l2_norm
             << " m/s*sqrt(s) (E_g " << a.wind.energy_m3ps2 << " m^3/s^2 at " << a.wind.airspeed_mps
             << " m/s)\n";

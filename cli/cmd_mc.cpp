@@ -15,8 +15,9 @@ int run_mc(const std::vector<std::string>& args) {
   hale::mc::CampaignOptions options;
   hale::mc::add_campaign_options(desc, options);
   po::variables_map vm;
-  if (!hale::cli::parse_options("mc", "--campaign FILE [--runs N] [--threads K] [--out DIR] [--resume] ...", desc,
-                                args, vm))
+  if (!hale::cli::parse_options(
+          "mc", "--campaign FILE [--runs N] [--threads K] [--out DIR] [--resume] ...", desc, args,
+          vm))
     return 0;
   return hale::mc::run_campaign_command(options, hale::cli::bind_takeoff, std::cout);
 }

@@ -17,10 +17,12 @@ int run_sim(const std::vector<std::string>& args) {
   std::vector<std::string> sets;
   desc.add_options()("scenario", po::value(&scenario_file)->required(), "scenario YAML file")(
       "out", po::value(&out)->required(), "output folder (timeseries.csv, summary.json)")(
-      "set", po::value(&sets)->composing(), "override a data value: scenario.|aircraft.|fcs.<path>=<value>")(
+      "set", po::value(&sets)->composing(),
+      "override a data value: scenario.|aircraft.|fcs.<path>=<value>")(
       "json", "print the summary as JSON on stdout");
   po::variables_map vm;
-  if (!hale::cli::parse_options("sim", "--scenario FILE --out DIR [--set key.path=value ...]", desc, args, vm))
+  if (!hale::cli::parse_options("sim", "--scenario FILE --out DIR [--set key.path=value ...]", desc,
+                                args, vm))
     return 0;
   hale::prepare_output_folder(out, "--out");  // before the run, not after it
   for (const char* f : {"/timeseries.csv", "/summary.json"}) hale::check_output_file(out + f);
@@ -35,14 +37,14 @@ int run_sim(const std::vector<std::string>& args) {
               << (result.reason.empty() ? "" : " (" + result.reason + ")") << "\n";
     const int h = result.channel("altitude_m");
     if (h >= 0 && result.history.rows() > 0)
-      std::cout << "final altitude: " << result.history(result.history.rows() - 1, h) << " m at t = "
-                << result.end_time_s << " s\n";
+      std::cout << "final altitude: " << result.history(result.history.rows() - 1, h)
+                << " m at t = " << result.end_time_s << " s\n";
     std::cout << "wrote " << out << "/timeseries.csv and " << out << "/summary.json\n";
   }
   if (result.status == hale::sim::RunStatus::kOk) return 0;
   // Did not reach its end time: a result, not bad input; the outputs up to there are written.
-  std::cerr << "hale sim: the run ended with " << hale::sim::to_string(result.status) << " at t = "
-            << result.end_time_s << " s of " << scenario.end_s << " s"
+  std::cerr << "hale sim: the run ended with " << hale::sim::to_string(result.status)
+            << " at t = " << result.end_time_s << " s of " << scenario.end_s << " s"
             << (result.reason.empty() ? "" : ": " + result.reason) << "\n";
   return hale::cli::kExitRunFailed;
 }

@@ -13,14 +13,18 @@ int run_study(const std::vector<std::string>& args) {
   std::string config = "data/studies/takeoff.yaml";
   hale::study::StudyOptions o;
   std::vector<std::string> sets;
-  desc.add_options()("config", po::value(&config)->default_value(config), "study file (YAML, docs/study.md)")(
+  desc.add_options()("config", po::value(&config)->default_value(config),
+                     "study file (YAML, docs/study.md)")(
       "out", po::value(&o.out_dir)->required(), "study folder (one subfolder per step, report.md)")(
       "resume", "continue the study in --out from its last finished step")(
       "threads", po::value(&o.threads), "threads for the IQC population and the Monte-Carlo runs")(
-      "set", po::value(&sets)->composing(), "override a study value: key.path=value (monte_carlo.runs=100)")(
-      "no-figures", "skip the figures (no python3/matplotlib)")("quiet", "no progress bar for the campaign");
+      "set", po::value(&sets)->composing(),
+      "override a study value: key.path=value (monte_carlo.runs=100)")(
+      "no-figures", "skip the figures (no python3/matplotlib)")("quiet",
+                                                                "no progress bar for the campaign");
   po::variables_map vm;
-  if (!hale::cli::parse_options("study", "[--config FILE] --out DIR [--resume]", desc, args, vm)) return 0;
+  if (!hale::cli::parse_options("study", "[--config FILE] --out DIR [--resume]", desc, args, vm))
+    return 0;
   o.resume = vm.count("resume") > 0;
   o.figures = vm.count("no-figures") == 0;
   o.quiet = vm.count("quiet") > 0;
@@ -30,4 +34,6 @@ int run_study(const std::vector<std::string>& args) {
 }
 }  // namespace
 
-HALE_REGISTER_VERB("study", "the takeoff study end to end: IQC bounds against Monte-Carlo, figures, report", run_study);
+HALE_REGISTER_VERB("study",
+                   "the takeoff study end to end: IQC bounds against Monte-Carlo, figures, report",
+                   run_study);

@@ -27,8 +27,8 @@ int run_trim(const std::vector<std::string>& args) {
       "set", po::value(&sets)->composing(), "override an aircraft data value: <path>=<value>")(
       "json", "print JSON");
   po::variables_map vm;
-  if (!hale::cli::parse_options("trim", "--aircraft FILE --veas V [--altitude H] [--gamma-deg G]", desc,
-                                args, vm))
+  if (!hale::cli::parse_options("trim", "--aircraft FILE --veas V [--altitude H] [--gamma-deg G]",
+                                desc, args, vm))
     return 0;
   hale::app::check_trim_request(veas, altitude, gamma_deg);
   const auto ac = hale::models::load_aircraft(aircraft_file, hale::cli::collect_overrides(sets));
@@ -39,11 +39,13 @@ int run_trim(const std::vector<std::string>& args) {
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << std::setprecision(6);
-    for (const auto& [k, v] : j.items()) std::cout << std::setw(20) << std::left << k << " " << v << "\n";
+    for (const auto& [k, v] : j.items())
+      std::cout << std::setw(20) << std::left << k << " " << v << "\n";
   }
   if (!t.converged) std::cerr << "hale trim: no equilibrium found: " << t.reason << "\n";
   return t.converged ? 0 : 1;
 }
 }  // namespace
 
-HALE_REGISTER_VERB("trim", "trim the aircraft at an airspeed, altitude and flight-path angle", run_trim);
+HALE_REGISTER_VERB("trim", "trim the aircraft at an airspeed, altitude and flight-path angle",
+                   run_trim);

@@ -106,8 +106,10 @@ int run_worst_case(const std::vector<std::string>& args) {
   // derivative factors, fixed bounds) are taken out; --vary-parameters varies the factors in the
   // nonlinear simulation instead.
   const hale::iqc::AnalysisProblem loaded = hale::iqc::load_problem(problem_file).problem;
-  const hale::iqc::AnalysisProblem p = hale::iqc::without_blocks(loaded, hale::iqc::fixed_bound_blocks(loaded));
-  if (vm.count("bound")) hale::cli::require_option_in("worst-case", "--bound", bound, 0.0, 0.999, "");
+  const hale::iqc::AnalysisProblem p =
+      hale::iqc::without_blocks(loaded, hale::iqc::fixed_bound_blocks(loaded));
+  if (vm.count("bound"))
+    hale::cli::require_option_in("worst-case", "--bound", bound, 0.0, 0.999, "");
   double b = bound;
   if (!vm.count("bound"))
     for (const auto& blk : p.uncertainty.blocks())

@@ -25,5 +25,6 @@ const std::vector<Verb>& verbs();
 }  // namespace hale::cli
 
 // Place at namespace scope in cmd_<verb>.cpp.
-#define HALE_REGISTER_VERB(name, summary, function) \
-  static const bool hale_verb_registered_##function = ::hale::cli::register_verb({name, summary, function})
+#define HALE_REGISTER_VERB(name, summary, function)   \
+  static const bool hale_verb_registered_##function = \
+      ::hale::cli::register_verb({name, summary, function})

@@ -22,9 +22,8 @@ void require_finite_numbers(const std::string& verb, const po::variables_map& vm
 
 }  // namespace
 
-bool parse_options(const std::string& verb, const std::string& usage,
-                   po::options_description& desc, const std::vector<std::string>& args,
-                   po::variables_map& vm) {
+bool parse_options(const std::string& verb, const std::string& usage, po::options_description& desc,
+                   const std::vector<std::string>& args, po::variables_map& vm) {
   desc.add_options()("help,h", "show this help");
   try {
     po::store(po::command_line_parser(args).options(desc).run(), vm);

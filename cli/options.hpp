@@ -14,9 +14,8 @@ namespace po = boost::program_options;
 
 // Parses args against `desc` (and positional names if any). Returns false if --help was given,
 // after printing usage. Unknown options and bad values throw hale::InputError.
-bool parse_options(const std::string& verb, const std::string& usage,
-                   po::options_description& desc, const std::vector<std::string>& args,
-                   po::variables_map& vm);
+bool parse_options(const std::string& verb, const std::string& usage, po::options_description& desc,
+                   const std::vector<std::string>& args, po::variables_map& vm);
 
 // A numeric option's value must lie in [lo, hi]; otherwise an InputError naming the verb, the
 // option, the value and the range with its unit.

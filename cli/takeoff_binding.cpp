@@ -15,11 +15,16 @@ namespace mc = hale::mc;
 
 mc::RunStatus to_engine_status(hale::sim::RunStatus s) {
   switch (s) {
-    case hale::sim::RunStatus::kOk: return mc::RunStatus::kOk;
-    case hale::sim::RunStatus::kGroundContact: return mc::RunStatus::kGroundContact;
-    case hale::sim::RunStatus::kDiverged: return mc::RunStatus::kDiverged;
-    case hale::sim::RunStatus::kSolverError: return mc::RunStatus::kSolverError;
-    case hale::sim::RunStatus::kTrimFailed: return mc::RunStatus::kTrimFailed;
+    case hale::sim::RunStatus::kOk:
+      return mc::RunStatus::kOk;
+    case hale::sim::RunStatus::kGroundContact:
+      return mc::RunStatus::kGroundContact;
+    case hale::sim::RunStatus::kDiverged:
+      return mc::RunStatus::kDiverged;
+    case hale::sim::RunStatus::kSolverError:
+      return mc::RunStatus::kSolverError;
+    case hale::sim::RunStatus::kTrimFailed:
+      return mc::RunStatus::kTrimFailed;
   }
   return mc::RunStatus::kError;
 }
@@ -35,7 +40,8 @@ hale::NominalLookup nominal_lookup(const std::string& scenario_file) {
     const std::string head = path.substr(0, dot);
     const std::string rest = dot == std::string::npos ? "" : path.substr(dot + 1);
     if (head == "scenario") return hale::number_at_path(scenario, rest, scenario_file);
-    if (head == "fcs" && !fcs_file.empty()) return hale::number_at_path(hale::load_yaml_file(fcs_file), rest, fcs_file);
+    if (head == "fcs" && !fcs_file.empty())
+      return hale::number_at_path(hale::load_yaml_file(fcs_file), rest, fcs_file);
     if (head == "aircraft") {
       const YAML::Node aircraft = hale::load_yaml_file(aircraft_file);
       const auto d2 = rest.find('.');
@@ -47,7 +53,8 @@ hale::NominalLookup nominal_lookup(const std::string& scenario_file) {
         }
       return hale::number_at_path(aircraft, rest, aircraft_file);
     }
-    throw hale::InputError("campaign", path, "", "a path starting with scenario., aircraft. or fcs.");
+    throw hale::InputError("campaign", path, "",
+                           "a path starting with scenario., aircraft. or fcs.");
   };
 }
 
@@ -74,7 +81,8 @@ mc::RunResult run_one(hale::sim::ScenarioCache& scenarios, const mc::RunCase& c)
   const double dt = t.size() > 1 ? t(1) - t(0) : 0.0;
   double on_limit = 0.0;
   for (Eigen::Index i = 0; i < elevator.size(); ++i)
-    if (elevator(i) * kDeg <= elev.min_rad + 1e-4 || elevator(i) * kDeg >= elev.max_rad - 1e-4) on_limit += dt;
+    if (elevator(i) * kDeg <= elev.min_rad + 1e-4 || elevator(i) * kDeg >= elev.max_rad - 1e-4)
+      on_limit += dt;
   out.metrics["time_on_elevator_limits_s"] = on_limit;
   out.time_s.assign(t.data(), t.data() + t.size());
   out.channels["altitude_m"].assign(h.data(), h.data() + h.size());

@@ -4,12 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
-
-#include <fcntl.h>
 #include <unistd.h>
 
 #include "common/error.hpp"
@@ -35,7 +34,8 @@ int CsvTable::column(const std::string& name, const std::string& file) const {
     if (columns[i] == name) return static_cast<int>(i);
   std::string list;
   for (const auto& c : columns) list += (list.empty() ? "" : ", ") + c;
-  throw InputError(file, name, "<missing column>", "a column named '" + name + "' (have: " + list + ")");
+  throw InputError(file, name, "<missing column>",
+                   "a column named '" + name + "' (have: " + list + ")");
 }
 
 bool CsvTable::has(const std::string& name) const {
@@ -141,11 +141,12 @@ void check_output_file(const std::string& path) {
   if (path.empty()) throw InputError("output path", "", "", "a file path (it is empty)");
   std::error_code ec;
   const fs::file_status st = fs::symlink_status(path, ec);
-  if (ec || !fs::exists(st) || fs::is_regular_file(st)) return;  // absent (or unreadable: open fails)
-  const char* kind = fs::is_directory(st)   ? "a directory"
-                     : fs::is_symlink(st)   ? "a symbolic link"
-                     : fs::is_fifo(st)      ? "a FIFO"
-                     : fs::is_socket(st)    ? "a socket"
+  if (ec || !fs::exists(st) || fs::is_regular_file(st))
+    return;  // absent (or unreadable: open fails)
+  const char* kind = fs::is_directory(st)                                 ? "a directory"
+                     : fs::is_symlink(st)                                 ? "a symbolic link"
+                     : fs::is_fifo(st)                                    ? "a FIFO"
+                     : fs::is_socket(st)                                  ? "a socket"
                      : fs::is_block_file(st) || fs::is_character_file(st) ? "a device"
                                                                           : "not a regular file";
   throw InputError(path, "output", kind, "an output path that is absent or a regular file");
@@ -159,7 +160,8 @@ void prepare_output_folder(const std::string& dir, const std::string& option) {
   if (fs::exists(st) && !fs::is_directory(st))
     throw InputError(option, "", dir, "an output folder (the path exists and is not a folder)");
   fs::create_directories(dir, ec);
-  if (ec) throw InputError(option, "", dir, "an output folder that can be made (" + ec.message() + ")");
+  if (ec)
+    throw InputError(option, "", dir, "an output folder that can be made (" + ec.message() + ")");
 }
 
 void check_output_file_option(const std::string& path, const std::string& option) {
@@ -168,7 +170,8 @@ void check_output_file_option(const std::string& path, const std::string& option
   const fs::path parent = fs::path(path).parent_path();
   std::error_code ec;
   if (!parent.empty() && !fs::is_directory(parent, ec))
-    throw InputError(option, "", path, "a file in an existing folder (" + parent.string() + " is not one)");
+    throw InputError(option, "", path,
+                     "a file in an existing folder (" + parent.string() + " is not one)");
   try {
     check_output_file(path);
   } catch (const InputError& e) {
@@ -187,7 +190,8 @@ TemporaryOutput::~TemporaryOutput() {
 
 void TemporaryOutput::commit() {
   if (std::rename(tmp_.c_str(), path_.c_str()) != 0)
-    throw InputError(path_ + ": cannot replace the file (" + std::string(std::strerror(errno)) + ")");
+    throw InputError(path_ + ": cannot replace the file (" + std::string(std::strerror(errno)) +
+                     ")");
   committed_ = true;
 }
 
@@ -195,8 +199,10 @@ void write_text_file(const std::string& path, const std::string& text) {
   // Write a temporary file, sync it to disk, then rename: after a crash or power loss the file is
   // either the old one or the complete new one.
   TemporaryOutput out(path);
-  const int fd = ::open(out.tmp().c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0644);
-  if (fd < 0) throw InputError(path + ": cannot write file (" + std::string(std::strerror(errno)) + ")");
+  const int fd =
+      ::open(out.tmp().c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0)
+    throw InputError(path + ": cannot write file (" + std::string(std::strerror(errno)) + ")");
   std::size_t done = 0;
   while (done < text.size()) {
     const ssize_t n = ::write(fd, text.data() + done, text.size() - done);

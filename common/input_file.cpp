@@ -17,19 +17,25 @@ thread_local std::vector<InputRecorder*> active_recorders;
 
 std::string kind_of(fs::file_type type) {
   switch (type) {
-    case fs::file_type::directory: return "a folder";
+    case fs::file_type::directory:
+      return "a folder";
     case fs::file_type::block:
-    case fs::file_type::character: return "a device";
-    case fs::file_type::fifo: return "a FIFO";
-    case fs::file_type::socket: return "a socket";
-    default: return "not a regular file";
+    case fs::file_type::character:
+      return "a device";
+    case fs::file_type::fifo:
+      return "a FIFO";
+    case fs::file_type::socket:
+      return "a socket";
+    default:
+      return "not a regular file";
   }
 }
 
 }  // namespace
 
 std::uintmax_t check_input_file(const std::string& path, std::uintmax_t max_bytes) {
-  if (path.empty()) throw InputError("<empty path>: cannot open file (an input file path is empty)");
+  if (path.empty())
+    throw InputError("<empty path>: cannot open file (an input file path is empty)");
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
   if (ec || status.type() == fs::file_type::not_found)

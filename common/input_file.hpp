@@ -20,8 +20,7 @@ std::uintmax_t check_input_file(const std::string& path,
                                 std::uintmax_t max_bytes = kMaxInputFileBytes);
 
 // The whole file, after check_input_file; a read error is an InputError. The read is recorded.
-std::string read_input_file(const std::string& path,
-                            std::uintmax_t max_bytes = kMaxInputFileBytes);
+std::string read_input_file(const std::string& path, std::uintmax_t max_bytes = kMaxInputFileBytes);
 
 // 64-bit FNV-1a of the bytes as 16 hex digits: identifies content, not a cryptographic hash.
 std::string content_digest(const std::string& bytes);

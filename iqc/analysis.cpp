@@ -426,8 +426,7 @@ AnalysisResult analyse_once(const AnalysisProblem& p) {
       po.threads = p.settings.optimizer.threads;
       po.rel_tol = p.settings.polish_rel_tol;
       // Started from a seed that L-SHADE did not improve (a neighbouring optimum): smaller steps.
-      if (seeded && opt.best_x == initial.front())
-        po.initial_step *= 0.25;
+      if (seeded && opt.best_x == initial.front()) po.initial_step *= 0.25;
       PolishObjective pobj;
       pobj.probe = [&](const std::vector<double>& theta, double level) {
         const RdeResult r =

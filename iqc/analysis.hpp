@@ -29,7 +29,7 @@ struct AnalysisSettings {
   // Initial members of the population (search coordinates), e.g. the optimum of a neighbouring
   // analysis in a sweep; the first is evaluated fully, the centre of the box follows them.
   std::vector<std::vector<double>> seeds;
-  bool polish = true;            // compass search from the optimiser's best point
+  bool polish = true;  // compass search from the optimiser's best point
   // With seeds: no population, the polish starts at the first seed (L-SHADE runs only if that
   // seed is infeasible). For a family of neighbouring problems (the study's envelope over
   // horizons and trajectories), where a neighbour's optimum lies close to this one's.

@@ -44,9 +44,10 @@ using FeasibilityTest = std::function<RdeResult(double gamma)>;
 
 // Where a search starts. lower: a value known not to exceed the optimum (0 if unknown).
 // guess: first value to try; if it is infeasible the bracket grows by the factor `growth`, whose
-// excess over 1 doubles at every further failure (at most 4), up to max_gamma_ratio * guess. upper > 0: a gamma already verified feasible (the search stays below
-// it), with its margin if known. slope_hint: d(phi)/d(gamma) of a similar problem (NaN if none),
-// used only to place the first probe below a single feasible point.
+// excess over 1 doubles at every further failure (at most 4), up to max_gamma_ratio * guess. upper
+// > 0: a gamma already verified feasible (the search stays below it), with its margin if known.
+// slope_hint: d(phi)/d(gamma) of a similar problem (NaN if none), used only to place the first
+// probe below a single feasible point.
 struct SearchStart {
   double lower = 0.0;
   double guess = 1.0;

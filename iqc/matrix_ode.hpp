@@ -46,7 +46,13 @@ struct MatrixOdeStats {
 };
 
 // kStepLimit: options.max_steps steps taken before t_end (reason says where).
-enum class MatrixOdeOutcome { kReachedEnd, kStoppedByObserver, kRhsFailed, kSolverFailed, kStepLimit };
+enum class MatrixOdeOutcome {
+  kReachedEnd,
+  kStoppedByObserver,
+  kRhsFailed,
+  kSolverFailed,
+  kStepLimit
+};
 
 struct MatrixOdeResult {
   MatrixOdeOutcome outcome = MatrixOdeOutcome::kReachedEnd;

@@ -236,8 +236,7 @@ void read_optimizer(const YamlMap& o, AnalysisSettings& s, PdParameterisation& p
   o.allow_only({"seed", "max_evaluations", "np_init_per_dim", "np_min", "p_best", "memory_size",
                 "archive_rate", "log10_range", "max_correlation", "stop_relative_spread",
                 "stall_generations", "seeded_stall_generations", "seeded_polish_only", "init_batch",
-                "polish", "threads",
-                "lower_bound_samples", "restart_gap", "restarts"});
+                "polish", "threads", "lower_bound_samples", "restart_gap", "restarts"});
   LshadeOptions& l = s.optimizer;  // its defaults are the defaults of the keys
   l.seed = static_cast<std::uint64_t>(
       o.integer_in("seed", 0, std::numeric_limits<int>::max(), static_cast<int>(l.seed)));

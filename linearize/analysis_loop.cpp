@@ -72,9 +72,10 @@ std::vector<std::string> channel_names(const ParameterChannel& c, const char* pr
 // held at zero when there are none.
 void connect_parameters(Interconnection& ic, const StateSpace& plant,
                         const std::vector<ParameterChannel>& channels) {
-  const bool plant_has_loads =
-      std::find(plant.input_names.begin(), plant.input_names.end(), kParameterLoads[0]) != plant.input_names.end();
-  HALE_DEMAND(channels.empty() || plant_has_loads, "parameter channels need the plant's parameter inputs");
+  const bool plant_has_loads = std::find(plant.input_names.begin(), plant.input_names.end(),
+                                         kParameterLoads[0]) != plant.input_names.end();
+  HALE_DEMAND(channels.empty() || plant_has_loads,
+              "parameter channels need the plant's parameter inputs");
   if (!plant_has_loads) return;
   if (channels.empty()) {
     for (const char* load : kParameterLoads) ic.hold_zero(std::string("plant.") + load);
@@ -90,12 +91,14 @@ void connect_parameters(Interconnection& ic, const StateSpace& plant,
       const std::string load = std::string("plant.") + signals[i].load;
       ic.external_input(w[i], load, c.load_scale);
       ic.external_output(v[i], argument, c.half_range * c.derivative_per_rad / c.load_scale);
-      if (c.center != c.flown) ic.connect(argument, load, (c.center - c.flown) * c.derivative_per_rad);
+      if (c.center != c.flown)
+        ic.connect(argument, load, (c.center - c.flown) * c.derivative_per_rad);
       driven.emplace_back(signals[i].load);
     }
   }
   for (const char* load : kParameterLoads)
-    if (std::find(driven.begin(), driven.end(), load) == driven.end()) ic.hold_zero(std::string("plant.") + load);
+    if (std::find(driven.begin(), driven.end(), load) == driven.end())
+      ic.hold_zero(std::string("plant.") + load);
 }
 
 }  // namespace
@@ -245,7 +248,8 @@ StateSpace close_delta(const StateSpace& lft, const StateSpace& delta) {
   return closed;
 }
 
-StateSpace close_parameter_channels(const StateSpace& lft, const std::vector<ParameterChannel>& channels,
+StateSpace close_parameter_channels(const StateSpace& lft,
+                                    const std::vector<ParameterChannel>& channels,
                                     const std::vector<double>& deltas) {
   HALE_DEMAND(channels.size() == deltas.size(), "one delta per parameter channel");
   std::vector<std::string> w_names, v_names;
@@ -254,16 +258,19 @@ StateSpace close_parameter_channels(const StateSpace& lft, const std::vector<Par
     HALE_DEMAND(std::abs(deltas[k]) <= 1.0, "|delta| <= 1 for a parameter channel");
     for (const auto& w : parameter_w_names(channels[k])) w_names.push_back(w);
     for (const auto& v : parameter_v_names(channels[k])) v_names.push_back(v);
-    gains.insert(gains.end(), static_cast<std::size_t>(factor_channel_count(channels[k].factor)), deltas[k]);
+    gains.insert(gains.end(), static_cast<std::size_t>(factor_channel_count(channels[k].factor)),
+                 deltas[k]);
   }
   Interconnection ic;
   ic.add_block("loop", lft);
   for (std::size_t i = 0; i < w_names.size(); ++i)
     ic.connect("loop." + v_names[i], "loop." + w_names[i], gains[i]);
   for (const auto& name : lft.input_names)
-    if (std::find(w_names.begin(), w_names.end(), name) == w_names.end()) ic.external_input(name, "loop." + name);
+    if (std::find(w_names.begin(), w_names.end(), name) == w_names.end())
+      ic.external_input(name, "loop." + name);
   for (const auto& name : lft.output_names)
-    if (std::find(v_names.begin(), v_names.end(), name) == v_names.end()) ic.external_output(name, "loop." + name);
+    if (std::find(v_names.begin(), v_names.end(), name) == v_names.end())
+      ic.external_output(name, "loop." + name);
   StateSpace closed = ic.build();
   std::copy(lft.state_names.begin(), lft.state_names.end(), closed.state_names.begin());
   return closed;

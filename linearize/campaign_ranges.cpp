@@ -1,9 +1,9 @@
 #include "linearize/campaign_ranges.hpp"
 
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <array>
-
-#include <yaml-cpp/yaml.h>
 
 #include "common/dispersion.hpp"
 #include "common/error.hpp"
@@ -49,8 +49,8 @@ std::pair<double, double> dispersion_range(const YamlMap& d, double nominal,
                              purpose);
 }
 
-std::vector<ParameterRange> campaign_parameter_ranges(const std::string& file,
-                                                      const models::UncertaintyFactors& aircraft_factors) {
+std::vector<ParameterRange> campaign_parameter_ranges(
+    const std::string& file, const models::UncertaintyFactors& aircraft_factors) {
   const YamlMap root(load_yaml_file(file), file);
   if (root.has("set")) {
     const YamlMap set = root.map("set");
@@ -58,7 +58,8 @@ std::vector<ParameterRange> campaign_parameter_ranges(const std::string& file,
       const auto key = entry.first.as<std::string>();
       if (key.rfind(kFactorPrefix, 0) == 0)
         set.fail(key, set.text(key),
-                 "no derivative factor in the campaign's set: the analysis is made about the scenario as "
+                 "no derivative factor in the campaign's set: the analysis is made about the "
+                 "scenario as "
                  "given (set the factor in the scenario, or disperse it)");
     }
   }
@@ -76,7 +77,8 @@ std::vector<ParameterRange> campaign_parameter_ranges(const std::string& file,
              "a factor the parameter channels carry (" + covered_list() +
                  "), or no parameter channels (hale linearize --no-parameter-channels, study "
                  "iqc.parameter_cover: false)");
-    const auto [lo, hi] = dispersion_range(d, factor_value(aircraft_factors, covered->factor), "the parameter channel");
+    const auto [lo, hi] = dispersion_range(d, factor_value(aircraft_factors, covered->factor),
+                                           "the parameter channel");
     out.push_back({covered->factor, lo, hi});
   }
   return out;

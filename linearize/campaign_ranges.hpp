@@ -33,7 +33,7 @@ struct ParameterRange {
 // (profile drag, stiffness, damping, actuator bandwidth), one dispersed from an unbounded
 // distribution, or one the campaign's `set` changes for every run (the analysis would not be made
 // about its reference run) is an InputError naming the key.
-std::vector<ParameterRange> campaign_parameter_ranges(const std::string& campaign_file,
-                                                      const models::UncertaintyFactors& aircraft_factors);
+std::vector<ParameterRange> campaign_parameter_ranges(
+    const std::string& campaign_file, const models::UncertaintyFactors& aircraft_factors);
 
 }  // namespace hale::linearize

@@ -70,7 +70,8 @@ bool bends_or_twists(const models::BeamFeModel& fe, const Eigen::VectorXd& shape
 models::BeamModes bending_torsion_modes(const models::BeamFeModel& fe, int mode_count,
                                         const std::string& file, const std::string& modes_key) {
   const auto dofs = static_cast<int>(fe.mass.rows());
-  const models::BeamModes all = models::solve_modes(fe, dofs - 6);  // every mode of the clamped mesh
+  const models::BeamModes all =
+      models::solve_modes(fe, dofs - 6);  // every mode of the clamped mesh
   models::BeamModes kept;
   std::vector<Eigen::Index> columns;
   for (Eigen::Index j = 0; j < all.shapes.cols() && static_cast<int>(columns.size()) < mode_count;
@@ -110,7 +111,8 @@ StripKinematics strip_kinematics(const FlutterStrip& s, const models::UnsteadySt
                     Eigen::MatrixXd::Zero(models::kUnsteadyStripOutputs, n)};
   // w_34 = V alpha + h_dot + b (1/2 - a) alpha_dot, coefficients from the strip model's own
   // definition.
-  const double per_alpha = models::three_quarter_chord_wash_mps(section, airspeed_mps, 1.0, 0.0, 0.0);
+  const double per_alpha =
+      models::three_quarter_chord_wash_mps(section, airspeed_mps, 1.0, 0.0, 0.0);
   const double per_plunge_rate =
       models::three_quarter_chord_wash_mps(section, airspeed_mps, 0.0, 1.0, 0.0);
   const double per_pitch_rate =
@@ -171,7 +173,8 @@ Roots assign(const Roots& previous, const Roots& candidates) {
   for (std::size_t i = 0; i < previous.size(); ++i)
     for (std::size_t c = 0; c < candidates.size(); ++c)
       pairs.push_back({tracking_cost(previous[i], candidates[c]), i, c});
-  std::sort(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) { return x.cost < y.cost; });
+  std::sort(pairs.begin(), pairs.end(),
+            [](const Pair& x, const Pair& y) { return x.cost < y.cost; });
   Roots out(previous.size());
   std::vector<bool> mode_done(previous.size(), false), used(candidates.size(), false);
   for (const Pair& p : pairs) {
@@ -212,12 +215,14 @@ Roots state_space_roots(const FlutterModel& model, double airspeed_mps, double d
   return assign(previous, candidates);
 }
 
-// ---- p-k method with Theodorsen's exact function -------------------------------------------------
+// ---- p-k method with Theodorsen's exact function
+// -------------------------------------------------
 
 // Generalised aerodynamic forces Q = Q2 p^2 + Q1 p + Q0 (times q) of harmonic motion at the
 // frequency omega, from Theodorsen's lift and moment (NACA Report 496) written out per strip:
-//   L = pi rho b^2 (h'' + V alpha' - b a alpha'') + a0 rho V b C(k) (V alpha + h' + b (1/2 - a) alpha')
-//   M = pi rho b^2 (b a h'' - V b (1/2 - a) alpha' - b^2 (1/8 + a^2) alpha'') + b (1/2 + a) L_c
+//   L = pi rho b^2 (h'' + V alpha' - b a alpha'') + a0 rho V b C(k) (V alpha + h' + b (1/2 - a)
+//   alpha') M = pi rho b^2 (b a h'' - V b (1/2 - a) alpha' - b^2 (1/8 + a^2) alpha'') + b (1/2 + a)
+//   L_c
 // with k = omega b / V: an independent derivation of what the state-space model assembles.
 struct PkForces {
   Eigen::MatrixXcd q2, q1, q0;
@@ -248,8 +253,8 @@ PkForces pk_forces(const FlutterModel& model, double airspeed_mps, double densit
     const Eigen::MatrixXd l1 = apparent * v * al;
     const Eigen::MatrixXd m1 = -apparent * v * b * (0.5 - a) * al;
     f.q1 += s.width_m * (lift_row_h.transpose() * l1 + moment_row.transpose() * m1).cast<Complex>();
-    f.q1 += s.width_m * circulation *
-            (circ_arm.transpose() * (h + b * (0.5 - a) * al)).cast<Complex>();
+    f.q1 +=
+        s.width_m * circulation * (circ_arm.transpose() * (h + b * (0.5 - a) * al)).cast<Complex>();
     f.q0 += s.width_m * circulation * (circ_arm.transpose() * (v * al)).cast<Complex>();
   }
   return f;
@@ -293,7 +298,8 @@ Roots pk_roots(const FlutterModel& model, double airspeed_mps, double density_kg
   return out;
 }
 
-// ---- sweep ----------------------------------------------------------------------------------------
+// ---- sweep
+// ----------------------------------------------------------------------------------------
 
 void validate_options(const FlutterSweepOptions& o) {
   require(std::isfinite(o.density_kgpm3) && o.density_kgpm3 >= 0.0, "density_kgpm3",
@@ -331,15 +337,16 @@ Instability bisect(const RootSolver& solve, int mode, double lo_mps, Roots lo_ro
   Instability out;
   out.mode = mode;
   out.airspeed_mps = lo_mps + t * (hi_mps - lo_mps);
-  out.frequency_radps = std::abs(lo_roots[i].eigenvalue.imag()) +
-                        t * (std::abs(hi_root.eigenvalue.imag()) -
-                             std::abs(lo_roots[i].eigenvalue.imag()));
+  out.frequency_radps =
+      std::abs(lo_roots[i].eigenvalue.imag()) +
+      t * (std::abs(hi_root.eigenvalue.imag()) - std::abs(lo_roots[i].eigenvalue.imag()));
   return out;
 }
 
 }  // namespace
 
-// ---- model building -------------------------------------------------------------------------------
+// ---- model building
+// -------------------------------------------------------------------------------
 
 FlutterModel clamped_wing_model(const models::BeamStructure& beam,
                                 const std::vector<StripLayout>& strips, int mode_count,
@@ -404,7 +411,8 @@ FlutterModel aircraft_clamped_wing_model(const std::string& aircraft_file,
                                     [&](const auto& s) { return s.name == surface_name; });
   if (surface == aircraft->surfaces.end())
     throw InputError(aircraft_file, "surfaces", surface_name, "the name of a lifting surface");
-  const double slope = aircraft->polars[static_cast<std::size_t>(surface->polar)].lift_slope_per_rad();
+  const double slope =
+      aircraft->polars[static_cast<std::size_t>(surface->polar)].lift_slope_per_rad();
   std::vector<StripLayout> layouts;
   for (int i = surface->first_strip; i < surface->first_strip + surface->strip_count; ++i) {
     const models::Strip& strip = aircraft->strips[static_cast<std::size_t>(i)];
@@ -499,7 +507,8 @@ void validate_flutter_model(const FlutterModel& m) {
                      "square modal matrices and one label per mode");
   if (!m.mass_ff.allFinite() || !m.damping_ff.allFinite() || !m.stiffness_ff.allFinite() ||
       Eigen::LLT<Eigen::MatrixXd>(m.mass_ff).info() != Eigen::Success)
-    throw InputError("", "flutter_model.mass_ff", "", "finite matrices, M symmetric positive definite");
+    throw InputError("", "flutter_model.mass_ff", "",
+                     "finite matrices, M symmetric positive definite");
   for (std::size_t i = 0; i < m.strips.size(); ++i) {
     const FlutterStrip& s = m.strips[i];
     const std::string key = "strips." + std::to_string(i);
@@ -517,7 +526,8 @@ void validate_flutter_model(const FlutterModel& m) {
   }
 }
 
-// ---- state space ----------------------------------------------------------------------------------
+// ---- state space
+// ----------------------------------------------------------------------------------
 
 AeroelasticStateSpace aeroelastic_state_space(const FlutterModel& model, double airspeed_mps,
                                               double density_kgpm3) {
@@ -571,7 +581,8 @@ AeroelasticStateSpace aeroelastic_state_space(const FlutterModel& model, double 
   return out;
 }
 
-// ---- sweep ----------------------------------------------------------------------------------------
+// ---- sweep
+// ----------------------------------------------------------------------------------------
 
 const Instability* FlutterSweep::flutter() const {
   for (const Instability& i : instabilities)
@@ -590,14 +601,14 @@ FlutterSweep flutter_sweep(const FlutterModel& model, const FlutterSweepOptions&
   validate_options(options);
   const double rho = options.density_kgpm3;
   const RootSolver solve = [&](double v, const Roots& previous) {
-    return options.method == FlutterMethod::state_space
-               ? state_space_roots(model, v, rho, previous)
-               : pk_roots(model, v, rho, previous);
+    return options.method == FlutterMethod::state_space ? state_space_roots(model, v, rho, previous)
+                                                        : pk_roots(model, v, rho, previous);
   };
   const Roots in_vacuo = structural_roots(model);
   FlutterSweep out;
   const int n = model.mode_count();
-  for (int j = 0; j < n; ++j) out.modes.push_back({model.mode_labels[static_cast<std::size_t>(j)], {}, {}});
+  for (int j = 0; j < n; ++j)
+    out.modes.push_back({model.mode_labels[static_cast<std::size_t>(j)], {}, {}});
 
   Roots previous = in_vacuo;
   std::vector<bool> lost(static_cast<std::size_t>(n), false);
@@ -624,8 +635,9 @@ FlutterSweep flutter_sweep(const FlutterModel& model, const FlutterSweepOptions&
     }
     previous = roots;
   }
-  std::sort(out.instabilities.begin(), out.instabilities.end(),
-            [](const Instability& a, const Instability& b) { return a.airspeed_mps < b.airspeed_mps; });
+  std::sort(
+      out.instabilities.begin(), out.instabilities.end(),
+      [](const Instability& a, const Instability& b) { return a.airspeed_mps < b.airspeed_mps; });
   return out;
 }
 

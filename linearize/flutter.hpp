@@ -20,21 +20,21 @@ namespace hale::linearize {
 // One aerodynamic strip on the wing's elastic axis, with the modal motion there. Plunge h is
 // positive down, pitch alpha nose up (models/unsteady_aero.hpp).
 struct FlutterStrip {
-  double y_m = 0.0;                                // strip centre along the span
-  double width_m = 0.0;                            // > 0
-  double semi_chord_m = 0.0;                       // b > 0
-  double elastic_axis_a = 0.0;                     // elastic axis a b aft of mid-chord
-  double lift_curve_slope_per_rad = 0.0;           // a0; thin-airfoil theory: 2 pi
-  Eigen::RowVectorXd plunge_m_per_mode;            // h per unit modal coordinate
-  Eigen::RowVectorXd pitch_rad_per_mode;           // alpha per unit modal coordinate
+  double y_m = 0.0;                       // strip centre along the span
+  double width_m = 0.0;                   // > 0
+  double semi_chord_m = 0.0;              // b > 0
+  double elastic_axis_a = 0.0;            // elastic axis a b aft of mid-chord
+  double lift_curve_slope_per_rad = 0.0;  // a0; thin-airfoil theory: 2 pi
+  Eigen::RowVectorXd plunge_m_per_mode;   // h per unit modal coordinate
+  Eigen::RowVectorXd pitch_rad_per_mode;  // alpha per unit modal coordinate
 };
 
 // The linear aeroelastic model's data: mass-normalised (or any) modal matrices and the strips.
 struct FlutterModel {
   std::string name;
-  Eigen::MatrixXd mass_ff;       // n x n, symmetric positive definite
-  Eigen::MatrixXd damping_ff;    // n x n, structural
-  Eigen::MatrixXd stiffness_ff;  // n x n
+  Eigen::MatrixXd mass_ff;               // n x n, symmetric positive definite
+  Eigen::MatrixXd damping_ff;            // n x n, structural
+  Eigen::MatrixXd stiffness_ff;          // n x n
   std::vector<std::string> mode_labels;  // one per mode
   std::vector<FlutterStrip> strips;
   [[nodiscard]] int mode_count() const { return static_cast<int>(mass_ff.rows()); }
@@ -42,10 +42,10 @@ struct FlutterModel {
 
 // Geometry of the strips before the modes are known; the elastic axis comes from the beam.
 struct StripLayout {
-  double y_m = 0.0;                 // strip centre along the span
+  double y_m = 0.0;  // strip centre along the span
   double width_m = 0.0;
   double chord_m = 0.0;
-  double quarter_chord_x_m = 0.0;   // datum frame, x forward
+  double quarter_chord_x_m = 0.0;  // datum frame, x forward
   double lift_curve_slope_per_rad = 0.0;
 };
 
@@ -95,11 +95,11 @@ AeroelasticStateSpace aeroelastic_state_space(const FlutterModel& model, double 
 enum class FlutterMethod { state_space, pk };
 
 struct FlutterSweepOptions {
-  double density_kgpm3 = 0.0;          // >= 0
-  double airspeed_min_mps = 0.0;       // > 0; low enough that every mode is still recognisable
-  double airspeed_max_mps = 0.0;       // > airspeed_min_mps
-  int airspeed_points = 0;             // >= 2, evenly spaced
-  double relative_tolerance = 1e-4;    // of the bisected instability speed
+  double density_kgpm3 = 0.0;        // >= 0
+  double airspeed_min_mps = 0.0;     // > 0; low enough that every mode is still recognisable
+  double airspeed_max_mps = 0.0;     // > airspeed_min_mps
+  int airspeed_points = 0;           // >= 2, evenly spaced
+  double relative_tolerance = 1e-4;  // of the bisected instability speed
   FlutterMethod method = FlutterMethod::state_space;
 };
 

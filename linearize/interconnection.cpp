@@ -119,7 +119,8 @@ StateSpace Interconnection::build() const {
   // Eigen's triangular solve binds a reference to the data of an empty right-hand side (null):
   // undefined behaviour for a loop without states or without external inputs, so those are zero.
   const auto solve = [&](const Eigen::MatrixXd& rhs) {
-    return nu > 0 && rhs.cols() > 0 ? Eigen::MatrixXd(lu.solve(rhs)) : Eigen::MatrixXd::Zero(nu, rhs.cols());
+    return nu > 0 && rhs.cols() > 0 ? Eigen::MatrixXd(lu.solve(rhs))
+                                    : Eigen::MatrixXd::Zero(nu, rhs.cols());
   };
   const Eigen::MatrixXd Ux = solve(F * C);
   const Eigen::MatrixXd Ur = solve(E);

@@ -40,9 +40,9 @@ std::string group_of(const std::string& name) {
   // The unsteady aerodynamic lags: one group per surface and lag, over the strips
   // ("wing_strip07_wagner_lag_1_mps" -> "wing wagner_lag_1": one time constant per group).
   if (const auto strip = s.find("_strip"); strip != std::string::npos && s.size() > strip + 9 &&
-                                          std::isdigit(static_cast<unsigned char>(s[strip + 6])) &&
-                                          std::isdigit(static_cast<unsigned char>(s[strip + 7])) &&
-                                          s[strip + 8] == '_') {
+                                           std::isdigit(static_cast<unsigned char>(s[strip + 6])) &&
+                                           std::isdigit(static_cast<unsigned char>(s[strip + 7])) &&
+                                           s[strip + 8] == '_') {
     std::string lag = s.substr(strip + 9);
     if (const auto unit = lag.rfind("_mps"); unit != std::string::npos && unit + 4 == lag.size())
       lag.resize(unit);

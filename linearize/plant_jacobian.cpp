@@ -47,14 +47,16 @@ double input_value(const sim::ControlInputs& u, const sim::DynamicsContext& ctx,
 
 // f(x, u) and the outputs y; with the parameter outputs when y has room for them (they read the
 // air data the derivative has just recorded).
-void evaluate(const sim::Dynamics& dynamics, double t, const Eigen::VectorXd& x, const sim::ControlInputs& u,
-              sim::DynamicsContext& ctx, Eigen::VectorXd& f, Eigen::VectorXd& y) {
+void evaluate(const sim::Dynamics& dynamics, double t, const Eigen::VectorXd& x,
+              const sim::ControlInputs& u, sim::DynamicsContext& ctx, Eigen::VectorXd& f,
+              Eigen::VectorXd& y) {
   namespace pout = plant_parameter_output;
   dynamics.derivative(t, x, u, ctx, f);
   plant_outputs(dynamics, t, x, ctx, y.head(plant_output::kCount));
   if (y.size() == plant_output::kCount) return;
-  const models::IncrementArguments a = models::increment_arguments(
-      dynamics.aircraft().reference, ctx.record.aero, x(sim::StateLayout::kRate + 1), ctx.increments.alpha_ref_rad);
+  const models::IncrementArguments a =
+      models::increment_arguments(dynamics.aircraft().reference, ctx.record.aero,
+                                  x(sim::StateLayout::kRate + 1), ctx.increments.alpha_ref_rad);
   y(pout::kCmAlpha) = a.cm_alpha_nm;
   y(pout::kCmQ) = a.cm_q_nm;
   y(pout::kClAlphaX) = a.cl_alpha_n.x();
@@ -148,8 +150,8 @@ PlantLinearization linearize_plant(const sim::Dynamics& dynamics, const Operatin
   if (options.parameter_channels) {
     for (const char* name : {"increment_force_x_n", "increment_force_z_n", "increment_moment_y_nm"})
       ss.input_names.emplace_back(name);
-    for (const char* name :
-         {"argument_cm_alpha_nm", "argument_cm_q_nm", "argument_cl_alpha_x_n", "argument_cl_alpha_z_n"})
+    for (const char* name : {"argument_cm_alpha_nm", "argument_cm_q_nm", "argument_cl_alpha_x_n",
+                             "argument_cl_alpha_z_n"})
       ss.output_names.emplace_back(name);
   }
   ss.validate();

@@ -70,7 +70,7 @@ struct OperatingPoint {
 
 struct JacobianOptions {
   double step_ratio = 1e-5;
-  double input_scale = 1.0;  // absolute step part of every input (rad, 1, m/s, N, N m)
+  double input_scale = 1.0;         // absolute step part of every input (rad, 1, m/s, N, N m)
   bool parameter_channels = false;  // the inputs and outputs of the derivative factors (above)
 };
 

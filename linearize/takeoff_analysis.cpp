@@ -39,7 +39,8 @@ nlohmann::json modes_json(const std::vector<ModeInfo>& modes, const models::Moda
 }
 
 // The aircraft with its derivative factors at 1 (the trajectory of reference_trajectory).
-std::shared_ptr<const models::Aircraft> with_unit_derivative_factors(const models::Aircraft& aircraft) {
+std::shared_ptr<const models::Aircraft> with_unit_derivative_factors(
+    const models::Aircraft& aircraft) {
   auto copy = std::make_shared<models::Aircraft>(aircraft);
   copy->uncertainty.cm_alpha = 1.0;
   copy->uncertainty.cm_q = 1.0;
@@ -57,7 +58,8 @@ ParameterChannel parameter_channel(const ParameterRange& range, const sim::Scena
   c.center = 0.5 * (range.low + range.high);
   c.half_range = 0.5 * (range.high - range.low);
   const auto& ref = scenario.aircraft->reference;
-  const double qs = 0.5 * models::kSeaLevelDensityKgpm3 * scenario.veas_mps * scenario.veas_mps * ref.area_m2;
+  const double qs =
+      0.5 * models::kSeaLevelDensityKgpm3 * scenario.veas_mps * scenario.veas_mps * ref.area_m2;
   switch (range.factor) {
     case DerivativeFactor::kCmAlpha:
       c.derivative_per_rad = trim.cm_alpha_per_rad;
@@ -97,10 +99,12 @@ TakeoffAnalysis analyse_takeoff(const sim::Scenario& sc, const TakeoffAnalysisSe
   }
   const sim::TrimResult& trim = r.nominal.result.trim;
   std::optional<models::DerivativeIncrements> model_increments;
-  if (settings.reference_trajectory) model_increments = sim::derivative_increments(trim, sc.aircraft->uncertainty);
+  if (settings.reference_trajectory)
+    model_increments = sim::derivative_increments(trim, sc.aircraft->uncertainty);
   const sim::Dynamics dyn(sc.aircraft);
   const NominalTrajectory trajectory(dyn, r.nominal.result, model_increments);
-  for (const ParameterRange& range : settings.parameters) r.parameters.push_back(parameter_channel(range, sc, trim));
+  for (const ParameterRange& range : settings.parameters)
+    r.parameters.push_back(parameter_channel(range, sc, trim));
 
   const auto lin_start = std::chrono::steady_clock::now();
   JacobianOptions jacobian = settings.jacobian;
@@ -239,14 +243,15 @@ nlohmann::json summary_json(const TakeoffAnalysis& a, const TakeoffAnalysisSetti
   j["wind"]["channel"] = a.wind.channel_name;
   j["parameter_channels"] = nlohmann::json::array();
   for (const ParameterChannel& c : a.parameters)
-    j["parameter_channels"].push_back({{"key", std::string("aircraft.uncertainty.") + factor_name(c.factor) + "_factor"},
-                                       {"low", c.center - c.half_range},
-                                       {"high", c.center + c.half_range},
-                                       {"flown", c.flown},
-                                       {"derivative_per_rad", c.derivative_per_rad},
-                                       {"load_scale", c.load_scale},
-                                       {"w", parameter_w_names(c)},
-                                       {"v", parameter_v_names(c)}});
+    j["parameter_channels"].push_back(
+        {{"key", std::string("aircraft.uncertainty.") + factor_name(c.factor) + "_factor"},
+         {"low", c.center - c.half_range},
+         {"high", c.center + c.half_range},
+         {"flown", c.flown},
+         {"derivative_per_rad", c.derivative_per_rad},
+         {"load_scale", c.load_scale},
+         {"w", parameter_w_names(c)},
+         {"v", parameter_v_names(c)}});
   j["reference_trajectory"] = s.reference_trajectory;
   const auto& structure = a.nominal.scenario.aircraft->structure;
   j["modes_at_release"] = {
@@ -283,8 +288,8 @@ void write_takeoff_analysis(const TakeoffAnalysis& a, const TakeoffAnalysisSetti
   };
   for (const ParameterChannel& c : a.parameters) {
     std::ostringstream comment;
-    comment << "aircraft.uncertainty." << factor_name(c.factor) << "_factor in [" << c.center - c.half_range << ", "
-            << c.center + c.half_range << "]";
+    comment << "aircraft.uncertainty." << factor_name(c.factor) << "_factor in ["
+            << c.center - c.half_range << ", " << c.center + c.half_range << "]";
     p.parameters.push_back({factor_channel_count(c.factor), comment.str()});
   }
   p.parameter_basis_order = s.parameter_basis_order;

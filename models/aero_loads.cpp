@@ -67,10 +67,12 @@ Eigen::MatrixXd apparent_mass_per_density(const Aircraft& aircraft) {
     // (down) and pitch accelerations: the strip model's own feed-through.
     const UnsteadyStripStateSpace ss = unsteady_strip_state_space(unsteady_section(st), 1.0, 1.0);
     Eigen::Matrix2d coupling;
-    coupling << ss.d(0, kPlungeAccel), ss.d(0, kPitchAccel), -ss.d(1, kPlungeAccel), -ss.d(1, kPitchAccel);
+    coupling << ss.d(0, kPlungeAccel), ss.d(0, kPitchAccel), -ss.d(1, kPlungeAccel),
+        -ss.d(1, kPitchAccel);
     const double width_m = st.area_m2 / st.chord_m;
     // Plunge and pitch accelerations of the strip from the generalised accelerations:
-    // h_ddot = normal . (v_dot + omega_dot x r + Phi_t eta_ddot), alpha_ddot = span . (omega_dot + Phi_r eta_ddot).
+    // h_ddot = normal . (v_dot + omega_dot x r + Phi_t eta_ddot), alpha_ddot = span . (omega_dot +
+    // Phi_r eta_ddot).
     Eigen::Matrix<double, 2, Eigen::Dynamic> motion(2, n);
     motion.setZero();
     motion.block<1, 3>(0, 0) = st.normal_b.transpose();
@@ -130,8 +132,10 @@ void compute_aero_loads(const Aircraft& aircraft, const AeroState& s,
   work.strip_rate.noalias() = aircraft.strip_shapes * eta_dot;
   const bool unsteady = aircraft.aero.unsteady;
   const bool lagging = unsteady && !s.lags_settled;
-  assert(!unsteady || (s.lags != nullptr && work.lag_rate.size() == unsteady_state_count(aircraft)));
-  Eigen::Index downwash_lag = kUnsteadyStripStates * static_cast<Eigen::Index>(aircraft.strips.size());
+  assert(!unsteady ||
+         (s.lags != nullptr && work.lag_rate.size() == unsteady_state_count(aircraft)));
+  Eigen::Index downwash_lag =
+      kUnsteadyStripStates * static_cast<Eigen::Index>(aircraft.strips.size());
   const double cg_airspeed_mps = (s.v_b - s.wind_cg_b).norm();
   for (std::size_t k = 0; k < aircraft.surfaces.size(); ++k) {
     const SurfaceInfo& surf = aircraft.surfaces[k];
@@ -141,15 +145,15 @@ void compute_aero_loads(const Aircraft& aircraft, const AeroState& s,
       // Far-field lifting-line downwash 2 C_L / (pi e AR) of the source, reduced near the ground.
       const auto src = static_cast<std::size_t>(surf.downwash_source);
       const auto& source = aircraft.surfaces[src];
-      const double ge = aircraft.aero.ground_effect
-                            ? ground_effect_factor(s.cg_height_m, source.span_m)
-                            : 1.0;
+      const double ge =
+          aircraft.aero.ground_effect ? ground_effect_factor(s.cg_height_m, source.span_m) : 1.0;
       downwash = surf.downwash_factor * 2.0 * source.induced_factor * surface_cl[src] * ge;
       if (unsteady) {
         // The wake reaches this surface l / V later: a first-order lag of that time constant.
         const Eigen::Index i = downwash_lag++;
         work.lag_input(i) = downwash;
-        work.lag_rate(i) = lagging ? cg_airspeed_mps / surf.downwash_lag_distance_m * (downwash - s.lags[i]) : 0.0;
+        work.lag_rate(i) =
+            lagging ? cg_airspeed_mps / surf.downwash_lag_distance_m * (downwash - s.lags[i]) : 0.0;
         if (lagging) downwash = s.lags[i];
       }
       out.tail_downwash_rad = downwash;
@@ -190,7 +194,9 @@ void compute_aero_loads(const Aircraft& aircraft, const AeroState& s,
         kappa *= ground_effect_factor(height, surf.span_m);
       }
       const double delta =
-          st.control == Control::kNone ? 0.0 : st.control_sign * s.controls_rad[static_cast<std::size_t>(st.control)];
+          st.control == Control::kNone
+              ? 0.0
+              : st.control_sign * s.controls_rad[static_cast<std::size_t>(st.control)];
       const double dcl = st.dcl_dcontrol * delta;
       Eigen::Vector3d apparent_force = Eigen::Vector3d::Zero();
       Eigen::Vector3d apparent_moment = Eigen::Vector3d::Zero();
@@ -201,8 +207,7 @@ void compute_aero_loads(const Aircraft& aircraft, const AeroState& s,
         // their deficit, so settled lags give the quasi-steady angle exactly.
         const double pitch_rate_radps = (s.omega_b + work.strip_rate.segment<3>(row + 3)).dot(yc);
         const double gust_c4_mps = s.wind_b != nullptr ? -s.wind_b[i].dot(zc) : 0.0;
-        const double gust_le_mps =
-            s.wind_le_b != nullptr ? -s.wind_le_b[i].dot(zc) : gust_c4_mps;
+        const double gust_le_mps = s.wind_le_b != nullptr ? -s.wind_le_b[i].dot(zc) : gust_c4_mps;
         // The quarter-chord wash of the quasi-steady model without the gust, and the wash at the
         // three-quarter chord (plus the strip's pitch rate times the half chord).
         const double wash_c4_mps = speed * (phi + dcl / polar.lift_slope_per_rad()) - gust_c4_mps;
@@ -210,13 +215,15 @@ void compute_aero_loads(const Aircraft& aircraft, const AeroState& s,
         UnsteadyStripInput in;
         in.airspeed_mps = speed;
         in.density_kgpm3 = s.density_kgpm3;
-        in.wash_34_mps = three_quarter_chord_wash_mps(section, speed, 0.0, wash_c4_mps, pitch_rate_radps);
+        in.wash_34_mps =
+            three_quarter_chord_wash_mps(section, speed, 0.0, wash_c4_mps, pitch_rate_radps);
         in.gust_mps = gust_le_mps;
         in.pitch_rate_radps = pitch_rate_radps;
         const UnsteadyStripRates rates = unsteady_strip_rates(
             section, Eigen::Map<const UnsteadyStripState>(s.lags + lag_row), in);
         work.lag_input.segment<kUnsteadyLagsWagner>(lag_row).setConstant(in.wash_34_mps);
-        work.lag_input.segment<kUnsteadyLagsKuessner>(lag_row + kUnsteadyLagsWagner).setConstant(gust_le_mps);
+        work.lag_input.segment<kUnsteadyLagsKuessner>(lag_row + kUnsteadyLagsWagner)
+            .setConstant(gust_le_mps);
         const double circulatory_mps = lagging ? rates.circulatory_wash_mps : in.wash_34_mps;
         const double gust_mps = lagging ? rates.gust_wash_mps : gust_le_mps;
         if (lagging)
@@ -271,7 +278,8 @@ void compute_aero_loads(const Aircraft& aircraft, const AeroState& s,
   out.alpha_rad = std::atan2(v.z(), v.x());
   out.dynamic_pressure_pa = 0.5 * s.density_kgpm3 * airspeed * airspeed;
   if (airspeed > 1e-6) {
-    const IncrementArguments a = increment_arguments(aircraft.reference, out, s.omega_b.y(), inc.alpha_ref_rad);
+    const IncrementArguments a =
+        increment_arguments(aircraft.reference, out, s.omega_b.y(), inc.alpha_ref_rad);
     out.moment_b.y() += inc.delta_cm_alpha * a.cm_alpha_nm + inc.delta_cm_q * a.cm_q_nm;
     out.force_b += inc.delta_cl_alpha * a.cl_alpha_n;
     const double cda = aircraft.aero.fuselage_drag_area_m2;
@@ -294,7 +302,8 @@ IncrementArguments increment_arguments(const ReferenceGeometry& ref, const AeroL
   a.cm_alpha_nm = qbar_s * ref.chord_m * dalpha;
   a.cm_q_nm = qbar_s * ref.chord_m * pitch_rate_radps * ref.chord_m / (2.0 * loads.airspeed_mps);
   // Perpendicular to the velocity in the symmetry plane (lift is "up").
-  a.cl_alpha_n = qbar_s * dalpha * Eigen::Vector3d(std::sin(loads.alpha_rad), 0.0, -std::cos(loads.alpha_rad));
+  a.cl_alpha_n =
+      qbar_s * dalpha * Eigen::Vector3d(std::sin(loads.alpha_rad), 0.0, -std::cos(loads.alpha_rad));
   return a;
 }
 

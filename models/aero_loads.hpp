@@ -5,9 +5,9 @@
 // section polar gives the loads, which are summed about the CG and projected on the modes.
 // With Aircraft::aero.unsteady the circulation lags the three-quarter-chord wash (Wagner) and the
 // gust (Kuessner), the tail's downwash lags the wing's wake, and the strips add the apparent-mass
-// loads: their rate terms here, their acceleration terms as a mass matrix (apparent_mass_per_density)
-// that the equations of motion add to the structural one (docs/physics.md, "Unsteady strips").
-// Hot path: no allocation, no exceptions, no string lookups.
+// loads: their rate terms here, their acceleration terms as a mass matrix
+// (apparent_mass_per_density) that the equations of motion add to the structural one
+// (docs/physics.md, "Unsteady strips"). Hot path: no allocation, no exceptions, no string lookups.
 #include <Eigen/Core>
 
 #include <array>
@@ -21,11 +21,11 @@ namespace hale::models {
 struct AeroState {
   Eigen::Vector3d v_b = Eigen::Vector3d::Zero();      // CG velocity, body axes [m/s]
   Eigen::Vector3d omega_b = Eigen::Vector3d::Zero();  // [rad/s]
-  const double* eta = nullptr;      // modal coordinates (n_modes)
-  const double* eta_dot = nullptr;  // modal velocities (n_modes)
+  const double* eta = nullptr;                        // modal coordinates (n_modes)
+  const double* eta_dot = nullptr;                    // modal velocities (n_modes)
   std::array<double, kNumControls> controls_rad{};
   double density_kgpm3 = 1.225;
-  double cg_height_m = 1000.0;  // above ground, for ground effect
+  double cg_height_m = 1000.0;                         // above ground, for ground effect
   Eigen::Matrix3d c_eb = Eigen::Matrix3d::Identity();  // body to earth rotation
   const Eigen::Vector3d* wind_b = nullptr;  // per-strip air velocity in body axes; nullptr = calm
   Eigen::Vector3d wind_cg_b = Eigen::Vector3d::Zero();  // air velocity at the CG, body axes
@@ -54,17 +54,17 @@ struct AeroLoads {
   Eigen::Vector3d force_b = Eigen::Vector3d::Zero();
   Eigen::Vector3d moment_b = Eigen::Vector3d::Zero();  // about the CG
   Eigen::VectorXd modal_force;                         // Phi_f^T P for each mode
-  double wing_cl = 0.0;         // pressure-weighted mean section c_l of the first surface
+  double wing_cl = 0.0;  // pressure-weighted mean section c_l of the first surface
   double tail_downwash_rad = 0.0;
-  double alpha_rad = 0.0;       // aircraft angle of attack (CG, air-relative)
-  double airspeed_mps = 0.0;    // true airspeed at the CG
+  double alpha_rad = 0.0;     // aircraft angle of attack (CG, air-relative)
+  double airspeed_mps = 0.0;  // true airspeed at the CG
   double dynamic_pressure_pa = 0.0;
 };
 
 // Per-run scratch space (sized once): per-strip results for outputs and load recovery.
 struct AeroWorkspace {
   std::vector<Eigen::Vector3d> strip_force_b;
-  std::vector<Eigen::Vector3d> strip_moment_b;  // section moment about its quarter chord
+  std::vector<Eigen::Vector3d> strip_moment_b;    // section moment about its quarter chord
   std::vector<Eigen::Vector3d> strip_position_b;  // deformed position
   std::vector<double> strip_alpha_rad;            // effective angle of attack
   // 6 per strip (translation, rotation): elastic displacement, elastic rate, and the strip's
@@ -92,9 +92,10 @@ struct AeroWorkspace {
 // moment_y += delta_cm_alpha * cm_alpha_nm + delta_cm_q * cm_q_nm and force += delta_cl_alpha *
 // cl_alpha_n. Linear in the increments, so the factors enter the loads affinely.
 struct IncrementArguments {
-  double cm_alpha_nm = 0.0;                                 // qbar S c (alpha - alpha_ref)
-  double cm_q_nm = 0.0;                                     // qbar S c q c / (2 V)
-  Eigen::Vector3d cl_alpha_n = Eigen::Vector3d::Zero();    // qbar S (alpha - alpha_ref) lift direction
+  double cm_alpha_nm = 0.0;  // qbar S c (alpha - alpha_ref)
+  double cm_q_nm = 0.0;      // qbar S c q c / (2 V)
+  Eigen::Vector3d cl_alpha_n =
+      Eigen::Vector3d::Zero();  // qbar S (alpha - alpha_ref) lift direction
 };
 // From the air data of `loads` (alpha, airspeed, dynamic pressure at the CG) and the pitch rate;
 // zero below 1e-6 m/s of airspeed.

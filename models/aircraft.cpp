@@ -27,7 +27,8 @@ constexpr double kMaxMassKg = 1e6;
 constexpr double kMaxInertiaKgm2 = 1e10;
 
 // Keys of aircraft.yaml that name another data file; overrides "structure.x.y" go to that file.
-constexpr std::array<const char*, 4> kFileKeys = {"structure", "propulsion", "actuators", "sensors"};
+constexpr std::array<const char*, 4> kFileKeys = {"structure", "propulsion", "actuators",
+                                                  "sensors"};
 
 struct SplitOverrides {
   Overrides own;
@@ -57,7 +58,8 @@ YAML::Node load_referenced(const std::string& file, const Overrides& overrides) 
 
 Eigen::Vector3d vector3(const YamlMap& m, const std::string& key) {
   const auto v = m.numbers(key);
-  if (v.size() != 3) m.fail(key, std::to_string(v.size()) + " values", "a list of 3 numbers [x, y, z]");
+  if (v.size() != 3)
+    m.fail(key, std::to_string(v.size()) + " values", "a list of 3 numbers [x, y, z]");
   return {v[0], v[1], v[2]};
 }
 
@@ -134,7 +136,8 @@ UncertaintyFactors read_uncertainty(const YamlMap& top) {
 }  // namespace
 
 void stack_strip_shapes(Aircraft& aircraft) {
-  aircraft.strip_shapes.resize(6 * static_cast<Eigen::Index>(aircraft.strips.size()), aircraft.n_modes);
+  aircraft.strip_shapes.resize(6 * static_cast<Eigen::Index>(aircraft.strips.size()),
+                               aircraft.n_modes);
   for (std::size_t i = 0; i < aircraft.strips.size(); ++i) {
     const auto row = 6 * static_cast<Eigen::Index>(i);
     aircraft.strip_shapes.middleRows<3>(row) = aircraft.strips[i].shape_translation;
@@ -142,7 +145,8 @@ void stack_strip_shapes(Aircraft& aircraft) {
   }
 }
 
-UncertaintyFactors apply_uncertainty_overrides(const UncertaintyFactors& base, const Overrides& overrides,
+UncertaintyFactors apply_uncertainty_overrides(const UncertaintyFactors& base,
+                                               const Overrides& overrides,
                                                const std::string& file) {
   YAML::Node root;
   YAML::Node u = root["uncertainty"];
@@ -157,8 +161,9 @@ ModeShapeAtPoint shape_for(const ModalModel& structure, Attachment attachment, d
                            const Eigen::Vector3d& point_datum, const std::string& file,
                            const std::string& what) {
   try {
-    return attachment == Attachment::kBeam ? structure.shape_on_beam(y_m, point_datum)
-                                           : structure.shape_at_node_rigid(structure.centre_node(), point_datum);
+    return attachment == Attachment::kBeam
+               ? structure.shape_on_beam(y_m, point_datum)
+               : structure.shape_at_node_rigid(structure.centre_node(), point_datum);
   } catch (const std::out_of_range&) {
     throw InputError(file, what, std::to_string(y_m) + " m",
                      "a spanwise position inside the structural beam grid");
@@ -208,8 +213,8 @@ void build_surfaces(const YamlMap& top, Aircraft& ac) {
         control_effectiveness(g.control_chord_fraction, polar.lift_slope_per_rad(),
                               def.control.effectiveness_factor, st.dcl_dcontrol, st.dcm_dcontrol);
       }
-      const auto shape = shape_for(ac.structure, def.attachment, g.quarter_chord_m.y(), g.quarter_chord_m,
-                                   node.file(), node.key_path("stations"));
+      const auto shape = shape_for(ac.structure, def.attachment, g.quarter_chord_m.y(),
+                                   g.quarter_chord_m, node.file(), node.key_path("stations"));
       st.shape_translation = shape.translation;
       st.shape_rotation = shape.rotation;
       ac.strips.push_back(std::move(st));
@@ -221,7 +226,8 @@ void build_surfaces(const YamlMap& top, Aircraft& ac) {
 
 void read_aerodynamics(const YamlMap& top, Aircraft& ac) {
   const YamlMap a = top.map("aerodynamics");
-  a.allow_only({"ground_effect", "unsteady", "downwash", "fuselage_drag_area_m2", "fuselage_drag_point_m"});
+  a.allow_only(
+      {"ground_effect", "unsteady", "downwash", "fuselage_drag_area_m2", "fuselage_drag_point_m"});
   ac.aero.ground_effect = a.flag("ground_effect", true);
   ac.aero.unsteady = a.flag("unsteady", false);
   ac.aero.fuselage_drag_area_m2 = a.number_in("fuselage_drag_area_m2", 0.0, 100.0, 0.0);
@@ -257,7 +263,8 @@ void read_aerodynamics(const YamlMap& top, Aircraft& ac) {
   info.downwash_lag_distance_m = mean_x(source) - mean_x(receiver);
   if (ac.aero.unsteady && !(info.downwash_lag_distance_m > 0.0))
     d.fail("surface", d.text("surface"),
-           "a surface behind its downwash source (the unsteady model lags the wake over the distance)");
+           "a surface behind its downwash source (the unsteady model lags the wake over the "
+           "distance)");
 }
 
 void read_loads(const YamlMap& top, Aircraft& ac) {
@@ -295,10 +302,10 @@ void install_propellers(const std::string& file, Aircraft& ac) {
     inst.propeller = p;
     inst.r_b = p.position_b_m - ac.mass.properties.cg_b_m;
     const bool on_wing = std::abs(p.position_b_m.y()) > 0.5;
-    inst.shape_translation = shape_for(ac.structure, on_wing ? Attachment::kBeam : Attachment::kRigid,
-                                       p.position_b_m.y(), p.position_b_m, file,
-                                       "propellers." + p.name + ".position_m")
-                                 .translation;
+    inst.shape_translation =
+        shape_for(ac.structure, on_wing ? Attachment::kBeam : Attachment::kRigid,
+                  p.position_b_m.y(), p.position_b_m, file, "propellers." + p.name + ".position_m")
+            .translation;
     ac.propellers.push_back(std::move(inst));
   }
 }
@@ -310,9 +317,9 @@ std::shared_ptr<const Aircraft> load_aircraft(const std::string& path, const Ove
   YAML::Node root = load_yaml_file(path);
   apply_overrides(root, split.own, path);
   const YamlMap top(root, path);
-  top.allow_only({"name", "reference", "mass", "surfaces", "aerodynamics", "structure", "propulsion",
-                  "actuators", "sensors", "imu_position_m", "ground_clearance_m", "uncertainty",
-                  "loads"});
+  top.allow_only({"name", "reference", "mass", "surfaces", "aerodynamics", "structure",
+                  "propulsion", "actuators", "sensors", "imu_position_m", "ground_clearance_m",
+                  "uncertainty", "loads"});
   const auto file_overrides = [&](const char* key) {
     const auto it = split.by_file.find(key);
     return it == split.by_file.end() ? Overrides{} : it->second;
@@ -323,7 +330,8 @@ std::shared_ptr<const Aircraft> load_aircraft(const std::string& path, const Ove
   const std::string prop_file = top.file_path("propulsion");
   auto ac = std::make_shared<Aircraft>(
       build_modal_model(structure, {uncertainty.stiffness, uncertainty.damping}),
-      load_propulsion(YamlMap(load_referenced(prop_file, file_overrides("propulsion")), prop_file)));
+      load_propulsion(
+          YamlMap(load_referenced(prop_file, file_overrides("propulsion")), prop_file)));
   ac->uncertainty = uncertainty;
   ac->file = path;
   ac->name = top.text("name");
@@ -342,15 +350,18 @@ std::shared_ptr<const Aircraft> load_aircraft(const std::string& path, const Ove
   install_propellers(prop_file, *ac);
 
   const std::string act_file = top.file_path("actuators");
-  const ActuatorSet act = load_actuators(YamlMap(load_referenced(act_file, file_overrides("actuators")), act_file));
+  const ActuatorSet act =
+      load_actuators(YamlMap(load_referenced(act_file, file_overrides("actuators")), act_file));
   ac->actuators[static_cast<std::size_t>(Control::kElevator)] = act.elevator;
   ac->actuators[static_cast<std::size_t>(Control::kAileron)] = act.aileron;
   ac->actuators[static_cast<std::size_t>(Control::kRudder)] = act.rudder;
 
   const std::string sensor_file = top.file_path("sensors");
-  ac->sensors = load_sensors(YamlMap(load_referenced(sensor_file, file_overrides("sensors")), sensor_file));
+  ac->sensors =
+      load_sensors(YamlMap(load_referenced(sensor_file, file_overrides("sensors")), sensor_file));
 
-  const Eigen::Vector3d imu = top.has("imu_position_m") ? vector3(top, "imu_position_m") : ac->mass.properties.cg_b_m;
+  const Eigen::Vector3d imu =
+      top.has("imu_position_m") ? vector3(top, "imu_position_m") : ac->mass.properties.cg_b_m;
   ac->imu_r_b = imu - ac->mass.properties.cg_b_m;
   const auto imu_shape = ac->structure.shape_at_node_rigid(ac->structure.centre_node(), imu);
   ac->imu_shape_rotation = imu_shape.rotation;

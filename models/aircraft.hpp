@@ -15,9 +15,9 @@
 #include "models/airfoil_polar.hpp"
 #include "models/lifting_surface.hpp"
 #include "models/modal_model.hpp"
-#include "models/structure_definition.hpp"
 #include "models/propulsion.hpp"
 #include "models/sensor.hpp"
+#include "models/structure_definition.hpp"
 
 namespace hale::models {
 
@@ -51,19 +51,19 @@ struct UncertaintyFactors {
 // One aerodynamic strip, ready for the right-hand side.
 struct Strip {
   int surface = 0;
-  Eigen::Vector3d r_b;       // quarter-chord point relative to the CG [m]
-  Eigen::Vector3d chord_b;   // unit vectors of the undeformed strip
+  Eigen::Vector3d r_b;      // quarter-chord point relative to the CG [m]
+  Eigen::Vector3d chord_b;  // unit vectors of the undeformed strip
   Eigen::Vector3d span_b;
   Eigen::Vector3d normal_b;
   double chord_m = 0.0;
   double area_m2 = 0.0;
   Control control = Control::kNone;
-  double control_sign = 1.0;       // -1 on the left side of an antisymmetric control
-  double dcl_dcontrol = 0.0;       // [1/rad]
-  double dcm_dcontrol = 0.0;       // [1/rad], about the quarter chord
+  double control_sign = 1.0;           // -1 on the left side of an antisymmetric control
+  double dcl_dcontrol = 0.0;           // [1/rad]
+  double dcm_dcontrol = 0.0;           // [1/rad], about the quarter chord
   Eigen::Matrix3Xd shape_translation;  // 3 x n_modes [m per unit modal coordinate]
   Eigen::Matrix3Xd shape_rotation;     // 3 x n_modes [rad per unit modal coordinate]
-  double span_position_m = 0.0;  // signed: negative on the left side
+  double span_position_m = 0.0;        // signed: negative on the left side
 };
 
 struct SurfaceInfo {
@@ -76,7 +76,7 @@ struct SurfaceInfo {
   double aspect_ratio = 0.0;
   double induced_factor = 0.0;  // 1 / (pi e AR): induced angle = factor * c_l
   bool vertical = false;
-  int downwash_source = -1;     // surface whose lift sets this surface's downwash
+  int downwash_source = -1;  // surface whose lift sets this surface's downwash
   double downwash_factor = 1.0;
   // Distance along x from the source's mean quarter chord to this surface's: the wake travels it
   // in l / V (the downwash lag of the unsteady model).
@@ -94,7 +94,7 @@ struct AeroOptions {
 
 // Wing cut stations for load recovery by force summation.
 struct LoadStation {
-  double y_m = 0.0;  // right wing, distance from the centre line
+  double y_m = 0.0;         // right wing, distance from the centre line
   Eigen::Vector3d point_b;  // elastic axis point at the cut
 };
 
@@ -151,8 +151,8 @@ void stack_strip_shapes(Aircraft& aircraft);
 
 // The factors `base` with overrides of "uncertainty.<key>_factor" applied and validated as the
 // loader validates them (errors name `file`).
-UncertaintyFactors apply_uncertainty_overrides(const UncertaintyFactors& base, const Overrides& overrides,
-                                               const std::string& file);
+UncertaintyFactors apply_uncertainty_overrides(const UncertaintyFactors& base,
+                                               const Overrides& overrides, const std::string& file);
 
 std::shared_ptr<const Aircraft> load_aircraft(const std::string& path,
                                               const Overrides& overrides = {});

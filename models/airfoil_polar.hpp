@@ -18,7 +18,7 @@ struct PolarPoint {
 };
 
 class AirfoilPolar {
-public:
+ public:
   // alpha_rad must be strictly increasing and cover [-pi, pi].
   AirfoilPolar(std::string name, const std::vector<double>& alpha_rad,
                const std::vector<double>& cl, const std::vector<double>& cd,
@@ -37,7 +37,7 @@ public:
   [[nodiscard]] double zero_lift_alpha_rad() const { return zero_lift_alpha_; }
   [[nodiscard]] const std::string& name() const { return name_; }
 
-private:
+ private:
   struct Cell {
     std::size_t index;
     double t;  // position in the cell, [0, 1)

@@ -51,11 +51,10 @@ GustParams load_gust(const YamlMap& map, double heading_rad) {
              has_amplitude ? "both given" : "<missing>",
              "exactly one of amplitude_mps and energy_m3ps2");
   }
-  g.amplitude_mps =
-      has_amplitude
-          ? map.number_in("amplitude_mps", -kMaxAmplitudeMps, kMaxAmplitudeMps)
-          : gust_amplitude_for_energy(map.number_in("energy_m3ps2", 0.0, kMaxEnergyM3ps2),
-                                      g.gradient_m);
+  g.amplitude_mps = has_amplitude
+                        ? map.number_in("amplitude_mps", -kMaxAmplitudeMps, kMaxAmplitudeMps)
+                        : gust_amplitude_for_energy(
+                              map.number_in("energy_m3ps2", 0.0, kMaxEnergyM3ps2), g.gradient_m);
   g.start_time_s = map.number_in("start_s", 0.0, kMaxStartS);
 
   const Eigen::Vector3d forward_e(std::cos(heading_rad), std::sin(heading_rad), 0.0);
@@ -74,7 +73,8 @@ GustParams load_gust(const YamlMap& map, double heading_rad) {
   }
   // A number rather than a word so that a campaign can draw it (a discrete dispersion of -1, 1).
   const double sign = map.number("sign", 1.0);
-  if (sign != 1.0 && sign != -1.0) map.fail("sign", std::to_string(sign), "1 (along direction) or -1 (against it)");
+  if (sign != 1.0 && sign != -1.0)
+    map.fail("sign", std::to_string(sign), "1 (along direction) or -1 (against it)");
   g.direction_e *= sign;
   return g;
 }

@@ -41,8 +41,9 @@ SurfaceDefinition load_surface(const YamlMap& node) {
   if (s.strips_per_side < 1 || s.strips_per_side > 200)
     node.fail("strips_per_side", std::to_string(s.strips_per_side), "an integer in [1, 200]");
   s.oswald_efficiency = node.number_in("oswald_efficiency", 0.3, 1.0, 0.9);
-  s.attachment = node.choice("attachment", {"beam", "rigid"}, "rigid") == "beam" ? Attachment::kBeam
-                                                                                 : Attachment::kRigid;
+  s.attachment = node.choice("attachment", {"beam", "rigid"}, "rigid") == "beam"
+                     ? Attachment::kBeam
+                     : Attachment::kRigid;
   const YamlList stations = node.list("stations");
   if (stations.size() < 2)
     throw InputError(node.file(), stations.path(), std::to_string(stations.size()) + " stations",

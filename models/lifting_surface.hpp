@@ -19,7 +19,7 @@ inline constexpr int kNumControls = 3;
 struct SurfaceStation {
   Eigen::Vector3d leading_edge_m;  // datum frame
   double chord_m = 0.0;
-  double twist_rad = 0.0;          // nose up positive, about the spanwise axis
+  double twist_rad = 0.0;  // nose up positive, about the spanwise axis
 };
 
 struct ControlSurfaceDefinition {
@@ -27,7 +27,7 @@ struct ControlSurfaceDefinition {
   double span_start_m = 0.0;  // distance along the half span (from the first station)
   double span_end_m = 0.0;
   double chord_fraction = 0.0;
-  bool antisymmetric = false;  // ailerons: the left side deflects opposite to the right
+  bool antisymmetric = false;         // ailerons: the left side deflects opposite to the right
   double effectiveness_factor = 0.8;  // viscous reduction of thin-airfoil flap theory
 };
 
@@ -36,7 +36,7 @@ enum class Attachment { kBeam, kRigid };
 struct SurfaceDefinition {
   std::string name;
   std::string airfoil_file;
-  bool symmetric = true;       // mirrored about the x-z plane
+  bool symmetric = true;  // mirrored about the x-z plane
   int strips_per_side = 8;
   double oswald_efficiency = 0.9;
   double quarter_chord_fraction = 0.25;
@@ -47,14 +47,14 @@ struct SurfaceDefinition {
 
 // One strip before aircraft assembly: geometry only.
 struct StripGeometry {
-  int side = +1;                  // +1 right (or a non-symmetric surface), -1 mirrored left
-  double span_position_m = 0.0;   // distance from the root along the surface's half span
+  int side = +1;                    // +1 right (or a non-symmetric surface), -1 mirrored left
+  double span_position_m = 0.0;     // distance from the root along the surface's half span
   Eigen::Vector3d quarter_chord_m;  // datum frame
-  Eigen::Vector3d chord_axis;     // unit, forward along the chord (twist included)
-  Eigen::Vector3d span_axis;      // unit, left-to-right on horizontal surfaces, upward on a fin
-  Eigen::Vector3d normal_axis;    // unit, chord x span: "down" for horizontal surfaces
+  Eigen::Vector3d chord_axis;       // unit, forward along the chord (twist included)
+  Eigen::Vector3d span_axis;        // unit, left-to-right on horizontal surfaces, upward on a fin
+  Eigen::Vector3d normal_axis;      // unit, chord x span: "down" for horizontal surfaces
   double chord_m = 0.0;
-  double width_m = 0.0;           // strip width along the span
+  double width_m = 0.0;                 // strip width along the span
   double control_chord_fraction = 0.0;  // 0 where the strip has no control surface
 };
 

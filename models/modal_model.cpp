@@ -314,11 +314,11 @@ ModalModel read_modal_import(const YamlMap& modal) {
     const auto cg = mp.numbers("cg_b_m");
     if (cg.size() != 3) mp.fail("cg_b_m", std::to_string(cg.size()) + " values", "[x, y, z]");
     d.mass_properties.cg_b_m = Eigen::Vector3d(cg[0], cg[1], cg[2]);
-    d.mass_properties.inertia_cg_kgm2 = inertia_tensor(
-        mp.number_in("ixx_kgm2", 0.0, kMaxInertiaKgm2),
-        mp.number_in("iyy_kgm2", 0.0, kMaxInertiaKgm2),
-        mp.number_in("izz_kgm2", 0.0, kMaxInertiaKgm2),
-        mp.number("ixy_kgm2", 0.0), mp.number("ixz_kgm2", 0.0), mp.number("iyz_kgm2", 0.0));
+    d.mass_properties.inertia_cg_kgm2 =
+        inertia_tensor(mp.number_in("ixx_kgm2", 0.0, kMaxInertiaKgm2),
+                       mp.number_in("iyy_kgm2", 0.0, kMaxInertiaKgm2),
+                       mp.number_in("izz_kgm2", 0.0, kMaxInertiaKgm2), mp.number("ixy_kgm2", 0.0),
+                       mp.number("ixz_kgm2", 0.0), mp.number("iyz_kgm2", 0.0));
     if (relative_min_eigenvalue(d.mass_properties.inertia_cg_kgm2) < -1e-12)
       mp.fail("ixx_kgm2", "", "an inertia tensor that is positive semi-definite");
   } else {

@@ -26,10 +26,10 @@ constexpr double kDefaultAxialPerBending_m2 = 1000.0;
 // Ranges of structure.yaml, wide enough for any flexible wing: the shipped 27 m HALE wing has
 // EI_flap 1.2e4-1.8e5 N m^2 and 1.4-2.5 kg/m, the Goland wing 9.8e6 N m^2 and 36 kg/m, a transport
 // wing root 1e10-1e11 N m^2 and a few t/m.
-constexpr double kMaxStiffness = 1e12;          // EI, GJ in N m^2, EA in N
+constexpr double kMaxStiffness = 1e12;  // EI, GJ in N m^2, EA in N
 constexpr double kMaxMassPerLengthKgpm = 1e5;
 constexpr double kMaxTorsionalInertiaKgm2pm = 1e6;
-constexpr double kMaxCgOffsetM = 10.0;          // |offset|: a fraction of a chord
+constexpr double kMaxCgOffsetM = 10.0;  // |offset|: a fraction of a chord
 constexpr double kMaxMassKg = 1e6;
 constexpr double kMaxInertiaKgm2 = 1e10;
 constexpr int kMaxModes = 1000;
@@ -45,8 +45,8 @@ BeamStation read_station(const YamlMap& s) {
   st.ei_flap_nm2 = s.positive_at_most("ei_flap_nm2", kMaxStiffness);
   st.ei_lag_nm2 = s.positive_at_most("ei_lag_nm2", kMaxStiffness);
   st.gj_nm2 = s.positive_at_most("gj_nm2", kMaxStiffness);
-  st.ea_n = s.positive_at_most("ea_n", kMaxStiffness,
-                             kDefaultAxialPerBending_m2 * std::max(st.ei_flap_nm2, st.ei_lag_nm2));
+  st.ea_n = s.positive_at_most(
+      "ea_n", kMaxStiffness, kDefaultAxialPerBending_m2 * std::max(st.ei_flap_nm2, st.ei_lag_nm2));
   st.mass_per_length_kgpm = s.positive_at_most("mass_per_length_kgpm", kMaxMassPerLengthKgpm);
   st.torsional_inertia_kgm2pm =
       s.positive_at_most("torsional_inertia_kgm2pm", kMaxTorsionalInertiaKgm2pm);

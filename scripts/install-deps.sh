@@ -3,7 +3,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config
+  build-essential cmake pkg-config clang-format
   libeigen3-dev libsundials-dev libboost-program-options-dev libboost-random-dev
   libyaml-cpp-dev libmatio-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -1,7 +1,5 @@
 #include "sim/dynamics.hpp"
 
-#include "common/error.hpp"
-
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
@@ -9,6 +7,7 @@
 
 #include <cmath>
 
+#include "common/error.hpp"
 #include "models/atmosphere.hpp"
 
 namespace hale::sim {
@@ -33,20 +32,24 @@ Dynamics::Dynamics(std::shared_ptr<const models::Aircraft> aircraft)
     mass.bottomRightCorner(nm, nm) = s.mass_ff();
     const Eigen::MatrixXd apparent = models::apparent_mass_per_density(*aircraft_);
     free_solver_ = ApparentMassSolver::make(mass, apparent);
-    held_solver_ = ApparentMassSolver::make(mass.bottomRightCorner(nm, nm), apparent.bottomRightCorner(nm, nm));
+    held_solver_ = ApparentMassSolver::make(mass.bottomRightCorner(nm, nm),
+                                            apparent.bottomRightCorner(nm, nm));
   }
-  HALE_DEMAND(aircraft_->strip_shapes.rows() == 6 * static_cast<Eigen::Index>(aircraft_->strips.size()) &&
-                  aircraft_->strip_shapes.cols() == aircraft_->n_modes,
-              "Aircraft::strip_shapes does not match the strips: call models::stack_strip_shapes after editing them");
+  HALE_DEMAND(
+      aircraft_->strip_shapes.rows() == 6 * static_cast<Eigen::Index>(aircraft_->strips.size()) &&
+          aircraft_->strip_shapes.cols() == aircraft_->n_modes,
+      "Aircraft::strip_shapes does not match the strips: call models::stack_strip_shapes after "
+      "editing them");
   for (const auto& st : aircraft_->strips)
     if (st.r_b.x() > forward_most_b_.x()) forward_most_b_ = st.r_b;
 }
 
 Dynamics::ApparentMassSolver Dynamics::ApparentMassSolver::make(const Eigen::MatrixXd& mass,
-                                                               const Eigen::MatrixXd& apparent) {
+                                                                const Eigen::MatrixXd& apparent) {
   const Eigen::LLT<Eigen::MatrixXd> llt(mass);
   HALE_DEMAND(llt.info() == Eigen::Success, "a positive definite structural mass matrix");
-  const Eigen::MatrixXd l_inv = llt.matrixL().solve(Eigen::MatrixXd::Identity(mass.rows(), mass.cols()));
+  const Eigen::MatrixXd l_inv =
+      llt.matrixL().solve(Eigen::MatrixXd::Identity(mass.rows(), mass.cols()));
   const Eigen::MatrixXd scaled = l_inv * apparent * l_inv.transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (scaled + scaled.transpose()));
   HALE_DEMAND(eig.info() == Eigen::Success, "an eigen-decomposition of the apparent mass");
@@ -88,7 +91,8 @@ Eigen::Matrix3d Dynamics::body_to_earth(const Eigen::Ref<const Eigen::VectorXd>&
       .toRotationMatrix();
 }
 
-void start_gust(const Dynamics& dynamics, const Eigen::Ref<const Eigen::VectorXd>& x, DynamicsContext& ctx) {
+void start_gust(const Dynamics& dynamics, const Eigen::Ref<const Eigen::VectorXd>& x,
+                DynamicsContext& ctx) {
   const Eigen::Matrix3d c_eb = Dynamics::body_to_earth(x);
   const Eigen::Vector3d r_e = x.segment<3>(StateLayout::kPosition);
   ctx.wind.gust_front_x_e_m = (r_e + c_eb * dynamics.forward_most_b_).x();
@@ -127,8 +131,10 @@ models::AeroState Dynamics::aero_state(double t, const Eigen::Ref<const Eigen::V
     for (std::size_t i = 0; i < ac.strips.size(); ++i) {
       const models::Strip& st = ac.strips[i];
       ctx.wind_le_b[i] =
-          spatial ? Eigen::Vector3d(c_be * ctx.wind.at(t, r_e + c_eb * (st.r_b + 0.25 * st.chord_m * st.chord_b)))
-                  : ctx.wind_b[i];
+          spatial
+              ? Eigen::Vector3d(
+                    c_be * ctx.wind.at(t, r_e + c_eb * (st.r_b + 0.25 * st.chord_m * st.chord_b)))
+              : ctx.wind_b[i];
     }
     as.wind_le_b = ctx.wind_le_b.data();
     as.lags = x.data() + layout_.aero_lags();
@@ -136,7 +142,8 @@ models::AeroState Dynamics::aero_state(double t, const Eigen::Ref<const Eigen::V
   return as;
 }
 
-void Dynamics::settle_aero_lags(double t, Eigen::Ref<Eigen::VectorXd> x, DynamicsContext& ctx) const {
+void Dynamics::settle_aero_lags(double t, Eigen::Ref<Eigen::VectorXd> x,
+                                DynamicsContext& ctx) const {
   if (!aircraft_->aero.unsteady) return;
   const double density_kgpm3 = models::isa_atmosphere(-x(StateLayout::kPosition + 2)).density_kgpm3;
   models::AeroState as = aero_state(t, x, body_to_earth(x), density_kgpm3, ctx);
@@ -145,8 +152,9 @@ void Dynamics::settle_aero_lags(double t, Eigen::Ref<Eigen::VectorXd> x, Dynamic
   x.segment(layout_.aero_lags(), layout_.aero_lag_count()) = ctx.aero_work.lag_input;
 }
 
-void Dynamics::derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& x, const ControlInputs& u,
-                          DynamicsContext& ctx, Eigen::Ref<Eigen::VectorXd> xdot) const {
+void Dynamics::derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+                          const ControlInputs& u, DynamicsContext& ctx,
+                          Eigen::Ref<Eigen::VectorXd> xdot) const {
   const models::Aircraft& ac = *aircraft_;
   const int nm = layout_.n_modes();
   const Eigen::Vector3d r_e = x.segment<3>(StateLayout::kPosition);
@@ -173,12 +181,14 @@ void Dynamics::derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& x, 
   rec.shaft_power_w = 0.0;
   const Eigen::Map<const Eigen::VectorXd> eta_dot_v(eta_dot, nm);
   for (const auto& p : ac.propellers) {
-    const Eigen::Vector3d v_p = v_b + omega.cross(p.r_b) + p.shape_translation * eta_dot_v - as.wind_cg_b;
+    const Eigen::Vector3d v_p =
+        v_b + omega.cross(p.r_b) + p.shape_translation * eta_dot_v - as.wind_cg_b;
     const double v_axial = v_p.dot(p.propeller.thrust_axis_b);
-    const models::PropellerLoads pl = models::propeller_loads(ac.propulsion.table, p.propeller.diameter_m,
-                                                              n_rps, v_axial, atm.density_kgpm3);
+    const models::PropellerLoads pl = models::propeller_loads(
+        ac.propulsion.table, p.propeller.diameter_m, n_rps, v_axial, atm.density_kgpm3);
     const Eigen::Vector3d f = pl.thrust_n * p.propeller.thrust_axis_b;
-    const double spin = p.propeller.spin_direction == models::SpinDirection::kClockwise ? 1.0 : -1.0;
+    const double spin =
+        p.propeller.spin_direction == models::SpinDirection::kClockwise ? 1.0 : -1.0;
     f_prop += f;
     // The air's reaction torque on a clockwise (seen from behind) propeller acts anticlockwise.
     m_prop += p.r_b.cross(f) - spin * pl.torque_nm * p.propeller.thrust_axis_b;
@@ -208,9 +218,11 @@ void Dynamics::derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& x, 
     const Eigen::Matrix3d& inertia = ac.mass.properties.inertia_cg_kgm2;
     if (ac.aero.unsteady) {
       ctx.generalised_load.head<3>() = rec.aero.force_b + f_prop + m * (g_b - omega.cross(v_b));
-      ctx.generalised_load.segment<3>(3) = rec.aero.moment_b + m_prop - omega.cross(inertia * omega);
+      ctx.generalised_load.segment<3>(3) =
+          rec.aero.moment_b + m_prop - omega.cross(inertia * omega);
     } else {
-      xdot.segment<3>(StateLayout::kVelocity) = (rec.aero.force_b + f_prop) / m + g_b - omega.cross(v_b);
+      xdot.segment<3>(StateLayout::kVelocity) =
+          (rec.aero.force_b + f_prop) / m + g_b - omega.cross(v_b);
       xdot.segment<3>(StateLayout::kRate) =
           ac.mass.inertia_inverse * (rec.aero.moment_b + m_prop - omega.cross(inertia * omega));
     }
@@ -245,8 +257,8 @@ void Dynamics::derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& x, 
     const auto ctrl = static_cast<Control>(c);
     const int k = layout_.actuator(ctrl);
     const auto d = models::actuator_derivative(ac.actuators[static_cast<std::size_t>(c)],
-                                               u.surface_commands_rad[static_cast<std::size_t>(c)], x(k),
-                                               x(k + 1), ac.uncertainty.actuator_bandwidth);
+                                               u.surface_commands_rad[static_cast<std::size_t>(c)],
+                                               x(k), x(k + 1), ac.uncertainty.actuator_bandwidth);
     xdot(k) = d.position_dot_radps;
     xdot(k + 1) = d.rate_dot_radps2;
   }
@@ -260,7 +272,8 @@ void Dynamics::derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& x, 
   rec.tas_mps = v_air.norm();
   rec.veas_mps = models::eas_from_tas(rec.tas_mps, atm.density_kgpm3);
   rec.alpha_rad = std::atan2(v_air.z(), v_air.x());
-  rec.beta_rad = rec.tas_mps > 1e-9 ? std::asin(std::clamp(v_air.y() / rec.tas_mps, -1.0, 1.0)) : 0.0;
+  rec.beta_rad =
+      rec.tas_mps > 1e-9 ? std::asin(std::clamp(v_air.y() / rec.tas_mps, -1.0, 1.0)) : 0.0;
 
   // Sensor filters driven by what the sensors sense.
   const Eigen::Vector3d wind_probe_b =
@@ -292,11 +305,13 @@ models::SensorSample Dynamics::sensed_from(const Eigen::Ref<const Eigen::VectorX
   const double climb_rate = -(c_eb.row(2).dot(v_b));
   models::SensorSample s{};
   s[static_cast<std::size_t>(SensorChannel::kPitchRate)] = omega.y() + elastic_rate.y();
-  s[static_cast<std::size_t>(SensorChannel::kPitch)] = x(StateLayout::kEuler + 1) + elastic_angle.y();
+  s[static_cast<std::size_t>(SensorChannel::kPitch)] =
+      x(StateLayout::kEuler + 1) + elastic_angle.y();
   s[static_cast<std::size_t>(SensorChannel::kRoll)] = x(StateLayout::kEuler) + elastic_angle.x();
   s[static_cast<std::size_t>(SensorChannel::kRollRate)] = omega.x() + elastic_rate.x();
   s[static_cast<std::size_t>(SensorChannel::kYawRate)] = omega.z() + elastic_rate.z();
-  s[static_cast<std::size_t>(SensorChannel::kVeas)] = models::eas_from_tas(v_probe.norm(), density_kgpm3);
+  s[static_cast<std::size_t>(SensorChannel::kVeas)] =
+      models::eas_from_tas(v_probe.norm(), density_kgpm3);
   s[static_cast<std::size_t>(SensorChannel::kAltitude)] = -x(StateLayout::kPosition + 2);
   s[static_cast<std::size_t>(SensorChannel::kClimbRate)] = climb_rate;
   return s;
@@ -310,7 +325,8 @@ models::SensorSample Dynamics::sensed_signals(double t, const Eigen::Ref<const E
   return sensed_from(x, c_eb, models::isa_atmosphere(-r_e.z()).density_kgpm3, wind_b);
 }
 
-models::SensorSample Dynamics::filtered_sensors(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+models::SensorSample Dynamics::filtered_sensors(double t,
+                                                const Eigen::Ref<const Eigen::VectorXd>& x,
                                                 const DynamicsContext& ctx) const {
   const models::SensorSample sensed = sensed_signals(t, x, ctx);
   models::SensorSample out{};

@@ -50,12 +50,14 @@ struct DynamicsContext {
 };
 
 class Dynamics {
-public:
+ public:
   explicit Dynamics(std::shared_ptr<const models::Aircraft> aircraft);
 
   [[nodiscard]] const StateLayout& layout() const { return layout_; }
   [[nodiscard]] const models::Aircraft& aircraft() const { return *aircraft_; }
-  [[nodiscard]] const std::shared_ptr<const models::Aircraft>& aircraft_ptr() const { return aircraft_; }
+  [[nodiscard]] const std::shared_ptr<const models::Aircraft>& aircraft_ptr() const {
+    return aircraft_;
+  }
   [[nodiscard]] DynamicsContext make_context() const;
 
   // xdot = f(t, x, u). Allocates nothing.
@@ -68,17 +70,19 @@ public:
 
   // What each sensor senses before its filter: body rates and attitude at the inertial sensors
   // (with the elastic motion of the fuselage), EAS at the air-data probe, CG altitude, climb rate.
-  [[nodiscard]] models::SensorSample sensed_signals(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+  [[nodiscard]] models::SensorSample sensed_signals(double t,
+                                                    const Eigen::Ref<const Eigen::VectorXd>& x,
                                                     const DynamicsContext& ctx) const;
 
   // The filtered sensor outputs in the state vector (before delay, noise and bias).
-  [[nodiscard]] models::SensorSample filtered_sensors(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+  [[nodiscard]] models::SensorSample filtered_sensors(double t,
+                                                      const Eigen::Ref<const Eigen::VectorXd>& x,
                                                       const DynamicsContext& ctx) const;
 
   // Body-to-earth rotation from the Euler angles in x.
   [[nodiscard]] static Eigen::Matrix3d body_to_earth(const Eigen::Ref<const Eigen::VectorXd>& x);
 
-private:
+ private:
   [[nodiscard]] models::SensorSample sensed_from(const Eigen::Ref<const Eigen::VectorXd>& x,
                                                  const Eigen::Matrix3d& c_eb, double density_kgpm3,
                                                  const Eigen::Vector3d& wind_at_probe_b) const;
@@ -93,22 +97,25 @@ private:
     Eigen::MatrixXd p;
     Eigen::VectorXd lambda;
     static ApparentMassSolver make(const Eigen::MatrixXd& mass, const Eigen::MatrixXd& apparent);
-    void apply(double density_kgpm3, Eigen::Ref<Eigen::VectorXd> load, Eigen::Ref<Eigen::VectorXd> work) const;
+    void apply(double density_kgpm3, Eigen::Ref<Eigen::VectorXd> load,
+               Eigen::Ref<Eigen::VectorXd> work) const;
   };
   std::shared_ptr<const models::Aircraft> aircraft_;
   StateLayout layout_;
-  ApparentMassSolver free_solver_;  // rigid body and modes
-  ApparentMassSolver held_solver_;  // modes only (on the trailer)
+  ApparentMassSolver free_solver_;      // rigid body and modes
+  ApparentMassSolver held_solver_;      // modes only (on the trailer)
   Eigen::MatrixXd mass_inv_;            // M_ff^-1
   Eigen::MatrixXd mass_inv_stiffness_;  // M_ff^-1 K_ff
   Eigen::MatrixXd mass_inv_damping_;    // M_ff^-1 D_ff
   Eigen::MatrixXd stiffness_;           // K_ff (unsteady model)
   Eigen::MatrixXd damping_;             // D_ff (unsteady model)
   Eigen::Vector3d forward_most_b_ = Eigen::Vector3d::Zero();
-  friend void start_gust(const Dynamics&, const Eigen::Ref<const Eigen::VectorXd>&, DynamicsContext&);
+  friend void start_gust(const Dynamics&, const Eigen::Ref<const Eigen::VectorXd>&,
+                         DynamicsContext&);
 };
 
 // Places the gust front at the aircraft's foremost aerodynamic point (called at the gust start).
-void start_gust(const Dynamics& dynamics, const Eigen::Ref<const Eigen::VectorXd>& x, DynamicsContext& ctx);
+void start_gust(const Dynamics& dynamics, const Eigen::Ref<const Eigen::VectorXd>& x,
+                DynamicsContext& ctx);
 
 }  // namespace hale::sim

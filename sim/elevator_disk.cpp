@@ -67,7 +67,8 @@ ElevatorDisk load_elevator_disk(const YamlMap& m) {
   if (!(std::abs(disk.value) < 1.0)) m.fail("value", m.text("value"), kNormExpectation);
   if (all_pass) {
     disk.pole_radps = m.number("pole_radps");
-    if (!(disk.pole_radps > 0.0 && disk.pole_radps <= kMaxPoleRadps)) m.fail("pole_radps", m.text("pole_radps"), kPoleExpectation);
+    if (!(disk.pole_radps > 0.0 && disk.pole_radps <= kMaxPoleRadps))
+      m.fail("pole_radps", m.text("pole_radps"), kPoleExpectation);
   }
   return disk;
 }

@@ -6,7 +6,8 @@
 
 namespace hale::sim {
 
-std::vector<CutLoads> recover_wing_loads(const Dynamics& d, const Eigen::Ref<const Eigen::VectorXd>& x,
+std::vector<CutLoads> recover_wing_loads(const Dynamics& d,
+                                         const Eigen::Ref<const Eigen::VectorXd>& x,
                                          const Eigen::Ref<const Eigen::VectorXd>& xdot,
                                          const DynamicsContext& ctx) {
   const auto& ac = d.aircraft();
@@ -30,11 +31,13 @@ std::vector<CutLoads> recover_wing_loads(const Dynamics& d, const Eigen::Ref<con
     Eigen::Vector3d m = Eigen::Vector3d::Zero();
     for (std::size_t i = 0; i < ac.strips.size(); ++i) {
       const auto& st = ac.strips[i];
-      if (ac.surfaces[static_cast<std::size_t>(st.surface)].first_strip != 0 || st.span_position_m <= cut.y_m)
+      if (ac.surfaces[static_cast<std::size_t>(st.surface)].first_strip != 0 ||
+          st.span_position_m <= cut.y_m)
         continue;  // the wing is the first surface; right side outboard of the cut
       const Eigen::Vector3d& fi = ctx.aero_work.strip_force_b[i];
       f += fi;
-      m += (ctx.aero_work.strip_position_b[i] - cut.point_b).cross(fi) + ctx.aero_work.strip_moment_b[i];
+      m += (ctx.aero_work.strip_position_b[i] - cut.point_b).cross(fi) +
+           ctx.aero_work.strip_moment_b[i];
     }
     for (const auto& p : ac.propellers) {
       if (p.r_b.y() + ac.mass.properties.cg_b_m.y() <= cut.y_m) continue;
@@ -46,7 +49,8 @@ std::vector<CutLoads> recover_wing_loads(const Dynamics& d, const Eigen::Ref<con
     for (const auto& mp : ac.wing_masses) {
       if (mp.y_m <= cut.y_m) continue;
       const Eigen::Vector3d r = mp.r_b + mp.shape_translation * eta;
-      const Eigen::Vector3d a = a_cg + omega_dot.cross(r) + omega.cross(omega.cross(r)) + mp.shape_translation * eta_ddot;
+      const Eigen::Vector3d a =
+          a_cg + omega_dot.cross(r) + omega.cross(omega.cross(r)) + mp.shape_translation * eta_ddot;
       const Eigen::Vector3d fi = mp.mass_kg * (g_b - a);
       f += fi;
       m += (r - cut.point_b).cross(fi);

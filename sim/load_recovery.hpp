@@ -11,13 +11,14 @@
 namespace hale::sim {
 
 struct CutLoads {
-  double shear_n = 0.0;           // upward positive
+  double shear_n = 0.0;            // upward positive
   double bending_moment_nm = 0.0;  // positive when the wing bends up
   double torsion_nm = 0.0;         // nose-up positive
 };
 
 // Needs the state, its derivative and the context of the evaluation that produced xdot.
-std::vector<CutLoads> recover_wing_loads(const Dynamics& dynamics, const Eigen::Ref<const Eigen::VectorXd>& x,
+std::vector<CutLoads> recover_wing_loads(const Dynamics& dynamics,
+                                         const Eigen::Ref<const Eigen::VectorXd>& x,
                                          const Eigen::Ref<const Eigen::VectorXd>& xdot,
                                          const DynamicsContext& ctx);
 

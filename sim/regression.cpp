@@ -9,7 +9,8 @@ namespace hale::sim {
 namespace {
 ChannelTolerance read_tolerance(const YamlMap& m, const ChannelTolerance& fallback) {
   m.allow_only({"relative_l2", "peak"});
-  return {m.number_in("relative_l2", 0.0, 1e9, fallback.relative_l2), m.number_in("peak", 0.0, 1e12, fallback.peak)};
+  return {m.number_in("relative_l2", 0.0, 1e9, fallback.relative_l2),
+          m.number_in("peak", 0.0, 1e12, fallback.peak)};
 }
 }  // namespace
 
@@ -35,7 +36,8 @@ std::vector<ChannelComparison> compare_histories(const CsvTable& base, const std
   const Eigen::VectorXd tr = run.col("time_s", run_file);
   if (tb.size() != tr.size() || (tb - tr).cwiseAbs().maxCoeff() > 1e-9)
     throw InputError(run_file, "time_s", std::to_string(tr.size()) + " samples",
-                     "the baseline's time grid (" + std::to_string(tb.size()) + " samples from " + base_file + ")");
+                     "the baseline's time grid (" + std::to_string(tb.size()) + " samples from " +
+                         base_file + ")");
   std::vector<std::pair<std::string, ChannelTolerance>> list = tol.channels;
   if (list.empty())
     for (const auto& c : base.columns)

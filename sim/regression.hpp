@@ -30,7 +30,8 @@ struct ChannelComparison {
 // Reads a tolerance file (YAML: `default: {relative_l2, peak}`, `channels: {name: {...}}`).
 ToleranceSet load_tolerances(const std::string& path);
 
-std::vector<ChannelComparison> compare_histories(const CsvTable& baseline, const std::string& baseline_file,
+std::vector<ChannelComparison> compare_histories(const CsvTable& baseline,
+                                                 const std::string& baseline_file,
                                                  const CsvTable& run, const std::string& run_file,
                                                  const ToleranceSet& tolerances);
 

@@ -38,7 +38,8 @@ nlohmann::json summary_to_json(const SimulationResult& r, const Scenario& sc) {
   j["end_time_s"] = r.end_time_s;
   j["trim"] = trim_to_json(r.trim);
   j["events"] = nlohmann::json::array();
-  for (const auto& e : r.events) j["events"].push_back({{"time_s", e.time_s}, {"name", e.name}, {"detail", e.detail}});
+  for (const auto& e : r.events)
+    j["events"].push_back({{"time_s", e.time_s}, {"name", e.name}, {"detail", e.detail}});
   if (r.history.rows() > 0) {
     nlohmann::json fin;
     for (std::size_t c = 0; c < r.channels.size(); ++c)
@@ -58,7 +59,8 @@ nlohmann::json summary_to_json(const SimulationResult& r, const Scenario& sc) {
   return j;
 }
 
-void write_simulation_outputs(const SimulationResult& r, const Scenario& sc, const std::string& folder) {
+void write_simulation_outputs(const SimulationResult& r, const Scenario& sc,
+                              const std::string& folder) {
   std::error_code ec;
   std::filesystem::create_directories(folder, ec);
   if (ec) throw InputError(folder + ": cannot create the output folder (" + ec.message() + ")");

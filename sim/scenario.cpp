@@ -37,17 +37,21 @@ void read_solver(const YamlMap& top, Scenario& s) {
   s.solver.method = method == "bdf"           ? IntegrationMethod::kBdf
                     : method == "runge_kutta" ? IntegrationMethod::kRungeKutta
                                               : IntegrationMethod::kAdams;
-  s.solver.relative_tolerance = m.number_in("relative_tolerance", 1e-12, 1e-2, s.solver.relative_tolerance);
-  s.solver.absolute_tolerance = m.number_in("absolute_tolerance", 1e-14, 1e-2, s.solver.absolute_tolerance);
+  s.solver.relative_tolerance =
+      m.number_in("relative_tolerance", 1e-12, 1e-2, s.solver.relative_tolerance);
+  s.solver.absolute_tolerance =
+      m.number_in("absolute_tolerance", 1e-14, 1e-2, s.solver.absolute_tolerance);
   s.solver.max_step_s = m.number_in("max_step_s", 0.0, 10.0, 0.0);
   s.reinitialise_each_sample = m.flag("reinitialise_each_sample", true);
-  s.scale_tolerances_by_state = m.choice("tolerance_scaling", {"state", "none"}, "state") == "state";
+  s.scale_tolerances_by_state =
+      m.choice("tolerance_scaling", {"state", "none"}, "state") == "state";
 }
 
 Scenario read_settings(const std::string& path, YAML::Node root) {
   const YamlMap top(root, path);
-  top.allow_only({"aircraft", "fcs", "initial", "timeline", "mode", "veas_ref_mps", "climb_rate_ref_mps",
-                  "wind", "sensors", "solver", "output", "envelope", "elevator_disk"});
+  top.allow_only({"aircraft", "fcs", "initial", "timeline", "mode", "veas_ref_mps",
+                  "climb_rate_ref_mps", "wind", "sensors", "solver", "output", "envelope",
+                  "elevator_disk"});
   Scenario s;
   s.file = path;
   const YamlMap init = top.map("initial");
@@ -66,7 +70,8 @@ Scenario read_settings(const std::string& path, YAML::Node root) {
   if (tl.has("rotation")) {
     const YamlMap r = tl.map("rotation");
     r.allow_only({"time_s", "pitch_deg"});
-    s.rotation = {true, r.number_in("time_s", 0.0, s.end_s), r.number_in("pitch_deg", -20.0, 30.0) * kDeg};
+    s.rotation = {true, r.number_in("time_s", 0.0, s.end_s),
+                  r.number_in("pitch_deg", -20.0, 30.0) * kDeg};
   }
   if (tl.has("throttle")) {
     const YamlMap t = tl.map("throttle");
@@ -81,7 +86,8 @@ Scenario read_settings(const std::string& path, YAML::Node root) {
     s.mode = fcs::parse_mode(m, path, "mode");
   }
   s.veas_ref_mps = top.number_in("veas_ref_mps", kMinVeasMps, kMaxVeasMps, s.veas_mps);
-  if (top.has("climb_rate_ref_mps")) s.climb_rate_ref_mps = top.number_in("climb_rate_ref_mps", -20.0, 20.0);
+  if (top.has("climb_rate_ref_mps"))
+    s.climb_rate_ref_mps = top.number_in("climb_rate_ref_mps", -20.0, 20.0);
   read_wind(top, s);
   if (top.has("sensors")) {
     const YamlMap m = top.map("sensors");
@@ -170,8 +176,9 @@ Scenario load_scenario_with(const std::string& path, const Overrides& scenario_o
   if (s.laws) s.sample_period_s = s.laws->sample_period_s;
   if (s.laws && s.aircraft) check_envelope_within_actuators(*s.laws, *s.aircraft);
   if (s.elevator_disk && !s.laws)
-    throw InputError(path, "elevator_disk", "<map>",
-                     "flight-control laws (with fcs: none there is no elevator command to perturb)");
+    throw InputError(
+        path, "elevator_disk", "<map>",
+        "flight-control laws (with fcs: none there is no elevator command to perturb)");
   return s;
 }
 

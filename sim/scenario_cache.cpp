@@ -7,9 +7,9 @@ namespace {
 
 // The factors that act in the right-hand side or the trim only: changing them needs no reload.
 bool is_light_uncertainty(const std::string& path) {
-  for (const char* key : {"uncertainty.cm_alpha_factor", "uncertainty.cm_q_factor",
-                          "uncertainty.cl_alpha_factor", "uncertainty.cd0_factor",
-                          "uncertainty.actuator_bandwidth_factor"})
+  for (const char* key :
+       {"uncertainty.cm_alpha_factor", "uncertainty.cm_q_factor", "uncertainty.cl_alpha_factor",
+        "uncertainty.cd0_factor", "uncertainty.actuator_bandwidth_factor"})
     if (path == key) return true;
   return false;
 }
@@ -51,10 +51,11 @@ std::shared_ptr<const models::Aircraft> ScenarioCache::aircraft_for(const std::s
 }
 
 std::shared_ptr<const fcs::ControlLaws> ScenarioCache::laws_for(const std::string& file,
-                                                               const Overrides& overrides) {
+                                                                const Overrides& overrides) {
   const std::lock_guard lock(mutex_);
   auto& slot = laws_[key_of(file, overrides)];
-  if (!slot) slot = std::make_shared<const fcs::ControlLaws>(fcs::load_control_laws_file(file, overrides));
+  if (!slot)
+    slot = std::make_shared<const fcs::ControlLaws>(fcs::load_control_laws_file(file, overrides));
   return slot;
 }
 
@@ -64,7 +65,8 @@ Scenario ScenarioCache::load(const Overrides& overrides) {
   const Overrides own = overrides_with_prefix(overrides, "scenario");
   apply_overrides(root, own, file_);
   const YamlMap top(root, file_);
-  const auto aircraft = aircraft_for(top.file_path("aircraft"), overrides_with_prefix(overrides, "aircraft"));
+  const auto aircraft =
+      aircraft_for(top.file_path("aircraft"), overrides_with_prefix(overrides, "aircraft"));
   std::shared_ptr<const fcs::ControlLaws> laws;
   if (top.text("fcs") != "none")
     laws = laws_for(top.file_path("fcs"), overrides_with_prefix(overrides, "fcs"));

@@ -15,7 +15,7 @@
 namespace hale::sim {
 
 class ScenarioCache {
-public:
+ public:
   explicit ScenarioCache(std::string scenario_file);
 
   // Thread-safe. Throws InputError for bad overrides, like load_scenario.
@@ -24,9 +24,11 @@ public:
   // How many aircraft were built from their files (for tests and diagnostics).
   [[nodiscard]] int aircraft_loads() const;
 
-private:
-  std::shared_ptr<const models::Aircraft> aircraft_for(const std::string& file, const Overrides& overrides);
-  std::shared_ptr<const fcs::ControlLaws> laws_for(const std::string& file, const Overrides& overrides);
+ private:
+  std::shared_ptr<const models::Aircraft> aircraft_for(const std::string& file,
+                                                       const Overrides& overrides);
+  std::shared_ptr<const fcs::ControlLaws> laws_for(const std::string& file,
+                                                   const Overrides& overrides);
 
   std::string file_;
   mutable std::mutex mutex_;

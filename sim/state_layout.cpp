@@ -31,8 +31,9 @@ Eigen::VectorXd StateLayout::tolerance_scales() const {
 }
 
 std::vector<std::string> StateLayout::names() const {
-  std::vector<std::string> n = {"x_e_m",   "y_e_m",     "z_e_m",   "roll_rad", "pitch_rad", "yaw_rad",
-                                "u_b_mps", "v_b_mps",   "w_b_mps", "p_radps",  "q_radps",   "r_radps"};
+  std::vector<std::string> n = {"x_e_m",     "y_e_m",   "z_e_m",   "roll_rad",
+                                "pitch_rad", "yaw_rad", "u_b_mps", "v_b_mps",
+                                "w_b_mps",   "p_radps", "q_radps", "r_radps"};
   for (int i = 0; i < n_modes_; ++i) n.push_back("eta" + std::to_string(i + 1));
   for (int i = 0; i < n_modes_; ++i) n.push_back("eta" + std::to_string(i + 1) + "_dot");
   for (const char* c : {"elevator", "aileron", "rudder"}) {

@@ -18,7 +18,7 @@
 namespace hale::sim {
 
 class StateLayout {
-public:
+ public:
   static constexpr int kPosition = 0;  // x_e, y_e, z_e [m]
   static constexpr int kEuler = 3;     // phi, theta, psi [rad]
   static constexpr int kVelocity = 6;  // u, v, w [m/s]
@@ -55,7 +55,7 @@ public:
   // "name_unit" for every state, in order.
   [[nodiscard]] std::vector<std::string> names() const;
 
-private:
+ private:
   int n_modes_;
   std::vector<std::string> aero_lag_names_;
 };

@@ -22,9 +22,12 @@ struct Unknowns {
 };
 
 class TrimProblem {
-public:
+ public:
   TrimProblem(const Dynamics& d, const TrimTarget& target)
-      : d_(d), layout_(d.layout()), target_(target), ctx_(d.make_context()),
+      : d_(d),
+        layout_(d.layout()),
+        target_(target),
+        ctx_(d.make_context()),
         xdot_(Eigen::VectorXd::Zero(layout_.size())) {
     const double rho = models::isa_atmosphere(target.altitude_m).density_kgpm3;
     tas_ = models::tas_from_eas(target.veas_mps, rho);
@@ -71,7 +74,7 @@ public:
   [[nodiscard]] double tas() const { return tas_; }
   DynamicsContext& context() { return ctx_; }
 
-private:
+ private:
   const Dynamics& d_;
   const StateLayout& layout_;
   TrimTarget target_;
@@ -98,7 +101,8 @@ void settle_sensors(const Dynamics& d, DynamicsContext& ctx, Eigen::VectorXd& x)
 }
 }  // namespace
 
-double tip_deflection_m(const models::Aircraft& aircraft, const Eigen::Ref<const Eigen::VectorXd>& eta) {
+double tip_deflection_m(const models::Aircraft& aircraft,
+                        const Eigen::Ref<const Eigen::VectorXd>& eta) {
   const auto& s = aircraft.structure;
   int tip = 0;
   for (int i = 0; i < s.node_count(); ++i)
@@ -142,7 +146,8 @@ TrimResult trim(const Dynamics& d, const TrimTarget& target, const TrimOptions& 
     h(Unknowns::kMotor) = 1e-4;
     return h;
   }();
-  for (out.iterations = 0; out.iterations < options.max_iterations && norm > options.residual_tolerance;
+  for (out.iterations = 0;
+       out.iterations < options.max_iterations && norm > options.residual_tolerance;
        ++out.iterations) {
     Eigen::MatrixXd jac(nz, nz);
     for (int j = 0; j < nz; ++j) {
@@ -156,7 +161,8 @@ TrimResult trim(const Dynamics& d, const TrimTarget& target, const TrimOptions& 
     if (!dz.allFinite()) break;
     // Keep the angle-of-attack step moderate: the polar is nonlinear past stall.
     const double max_alpha_step = 3.0 * kDeg;
-    if (std::abs(dz(Unknowns::kAlpha)) > max_alpha_step) dz *= max_alpha_step / std::abs(dz(Unknowns::kAlpha));
+    if (std::abs(dz(Unknowns::kAlpha)) > max_alpha_step)
+      dz *= max_alpha_step / std::abs(dz(Unknowns::kAlpha));
     double lambda = 1.0;
     bool accepted = false;
     for (int ls = 0; ls < 20; ++ls, lambda *= 0.5) {
@@ -233,7 +239,8 @@ TrimResult trim(const Dynamics& d, const TrimTarget& target, const TrimOptions& 
   return out;
 }
 
-models::DerivativeIncrements derivative_increments(const TrimResult& trim, const models::UncertaintyFactors& factors) {
+models::DerivativeIncrements derivative_increments(const TrimResult& trim,
+                                                   const models::UncertaintyFactors& factors) {
   models::DerivativeIncrements inc;
   inc.alpha_ref_rad = trim.alpha_rad;
   inc.delta_cm_alpha = (factors.cm_alpha - 1.0) * trim.cm_alpha_per_rad;

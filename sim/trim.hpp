@@ -56,11 +56,13 @@ struct TrimResult {
   models::DerivativeIncrements increments;
 };
 
-TrimResult trim(const Dynamics& dynamics, const TrimTarget& target, const TrimOptions& options = {});
+TrimResult trim(const Dynamics& dynamics, const TrimTarget& target,
+                const TrimOptions& options = {});
 
 // The increments that realise derivative factors about a trim point: (k - 1) times the trim's
 // derivative for C_m_alpha, C_m_q and C_L_alpha, referred to the trim's angle of attack.
-models::DerivativeIncrements derivative_increments(const TrimResult& trim, const models::UncertaintyFactors& factors);
+models::DerivativeIncrements derivative_increments(const TrimResult& trim,
+                                                   const models::UncertaintyFactors& factors);
 
 // Aircraft coefficients (C_L, C_m about the CG) of a state, with the given increments, in steady
 // flow (the unsteady model's lags settled at that state).
@@ -72,6 +74,7 @@ AircraftCoefficients aircraft_coefficients(const Dynamics& dynamics, const Eigen
                                            const models::DerivativeIncrements& increments);
 
 // Wing-tip deflection (up positive, relative to the centre node) of a modal state.
-double tip_deflection_m(const models::Aircraft& aircraft, const Eigen::Ref<const Eigen::VectorXd>& eta);
+double tip_deflection_m(const models::Aircraft& aircraft,
+                        const Eigen::Ref<const Eigen::VectorXd>& eta);
 
 }  // namespace hale::sim

@@ -31,7 +31,8 @@ struct WindField {
     if (gust && gust_started) {
       // The aircraft flies towards +x_e: a point has penetrated the gust by x - x_front.
       const double s = r_e.x() - gust_front_x_e_m;
-      w += models::one_minus_cosine_velocity(gust->gradient_m, gust->amplitude_mps, s) * gust->direction_e;
+      w += models::one_minus_cosine_velocity(gust->gradient_m, gust->amplitude_mps, s) *
+           gust->direction_e;
     }
     for (const auto& s : series) w += s.velocity_e(t);
     return w;

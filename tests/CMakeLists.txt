@@ -27,3 +27,5 @@ endforeach()
 # The module dependency rule of docs/architecture.md, checked on every test run.
 add_test(NAME architecture.one_way_dependencies
          COMMAND ${HALE_SOURCE_DIR}/scripts/check-dependencies.sh ${HALE_SOURCE_DIR})
+# The configured style (.clang-format) on every C++ source, checked on every test run.
+add_test(NAME style.clang_format COMMAND ${HALE_SOURCE_DIR}/scripts/check-format.sh ${HALE_SOURCE_DIR})

@@ -129,8 +129,9 @@ TEST(BadInput, NumericOptionsOutsideTheirRangesAreRefused) {
 // The laws protect their integrators against their own envelope: wider than the servo's, an
 // integrator would wind up against a stop the laws do not know of.
 TEST(BadInput, AnFcsEnvelopeWiderThanTheActuatorIsRefused) {
-  expect_bad_input("sim --scenario data/scenarios/takeoff.yaml --set fcs.surfaces.elevator.max_deg=30",
-                   {"fcs.yaml", "surfaces.elevator.max_deg", "'30'", "actuator"});
+  expect_bad_input(
+      "sim --scenario data/scenarios/takeoff.yaml --set fcs.surfaces.elevator.max_deg=30",
+      {"fcs.yaml", "surfaces.elevator.max_deg", "'30'", "actuator"});
   expect_bad_input(
       "sim --scenario data/scenarios/takeoff.yaml --set fcs.surfaces.rudder.rate_max_degps=61",
       {"surfaces.rudder.rate_max_degps", "at most 60"});
@@ -177,7 +178,8 @@ TEST(BadInput, CampaignAndStudyInputsAreCheckedWhenTheyLoad) {
     EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
     EXPECT_EQ(r.output.find("reference run"), std::string::npos) << "refused before any run";
     for (const auto& f : fragments)
-      EXPECT_NE(r.output.find(f), std::string::npos) << args << ": no '" << f << "' in\n" << r.output;
+      EXPECT_NE(r.output.find(f), std::string::npos) << args << ": no '" << f << "' in\n"
+                                                     << r.output;
   }
 }
 

@@ -9,7 +9,8 @@
 namespace hale::testing {
 
 inline std::string changed_gain() {
-  const double k = number_at_path(load_yaml_file("data/hale/fcs.yaml"), "pitch.k_theta", "data/hale/fcs.yaml");
+  const double k =
+      number_at_path(load_yaml_file("data/hale/fcs.yaml"), "pitch.k_theta", "data/hale/fcs.yaml");
   std::ostringstream s;
   s.precision(17);
   s << 1.1 * k;

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 #include <sys/wait.h>
+
 #include "tests/support/scratch.hpp"
 
 namespace hale::testing {

@@ -23,7 +23,8 @@ json read_json(const std::string& path) {
 }
 
 // Rows of a CSV as numbers, header dropped.
-std::vector<std::vector<double>> read_rows(const std::string& path, std::vector<std::string>* header = nullptr) {
+std::vector<std::vector<double>> read_rows(const std::string& path,
+                                           std::vector<std::string>* header = nullptr) {
   std::ifstream in(path);
   std::string line;
   std::vector<std::vector<double>> rows;
@@ -35,8 +36,10 @@ std::vector<std::vector<double>> read_rows(const std::string& path, std::vector<
     std::vector<double> row;
     std::vector<std::string> names;
     while (std::getline(s, cell, ',')) {
-      if (first) names.push_back(cell);
-      else row.push_back(std::stod(cell));
+      if (first)
+        names.push_back(cell);
+      else
+        row.push_back(std::stod(cell));
     }
     if (first) {
       if (header != nullptr) *header = names;
@@ -57,8 +60,10 @@ bool is_png(const std::string& path) {
 
 const std::string kReduced =
     " --set monte_carlo.runs=24 --set iqc.bound_sweep.start=0.001 --set iqc.bound_sweep.step=0.25"
-    " --set iqc.bound_sweep.stop=0.51 --set 'iqc.horizons_s=[2, 4, 6, 8, 10]' --set lower_bounds.other_bounds=1"
-    " --set lower_bounds.nodes=11 --set lower_bounds.iterations=1 --set lower_bounds.gust_grid=2 --quiet";
+    " --set iqc.bound_sweep.stop=0.51 --set 'iqc.horizons_s=[2, 4, 6, 8, 10]' --set "
+    "lower_bounds.other_bounds=1"
+    " --set lower_bounds.nodes=11 --set lower_bounds.iterations=1 --set lower_bounds.gust_grid=2 "
+    "--quiet";
 
 TEST(Study, ReducedStudyHoldsItsClaimsAndWritesConsistentFigureData) {
   const std::string dir = temp_dir("study");
@@ -80,16 +85,19 @@ TEST(Study, ReducedStudyHoldsItsClaimsAndWritesConsistentFigureData) {
   }
   EXPECT_EQ(r.exit_code, all ? 0 : 1) << r.output;
   {
-    const auto rows = read_rows(dir + "/7-lower-bounds/lower_bounds.csv");  // b, upper, linear, nonlinear, mc, gap
-    ASSERT_EQ(rows.size(), 2u);  // the design b and one b of the sweep
+    const auto rows = read_rows(
+        dir + "/7-lower-bounds/lower_bounds.csv");  // b, upper, linear, nonlinear, mc, gap
+    ASSERT_EQ(rows.size(), 2u);                     // the design b and one b of the sweep
     bool below = true;
     for (const auto& row : rows) {
-      EXPECT_LE(row[2], row[1] * (1.0 + 1e-6)) << "the IQC bound below the analysis model's own worst case, b = " << row[0];
+      EXPECT_LE(row[2], row[1] * (1.0 + 1e-6))
+          << "the IQC bound below the analysis model's own worst case, b = " << row[0];
       EXPECT_GT(row[3], 0.5 * row[1]) << "a search far below its bound, b = " << row[0];
       below = below && row[3] <= row[1];
       EXPECT_NEAR(row[5], (row[1] - std::max(row[2], row[3])) / row[1], 1e-12);
     }
-    const auto lb = std::find_if(claims.begin(), claims.end(), [](const json& c) { return c["name"] == "lower_below_upper"; });
+    const auto lb = std::find_if(claims.begin(), claims.end(),
+                                 [](const json& c) { return c["name"] == "lower_below_upper"; });
     ASSERT_NE(lb, claims.end());
     EXPECT_TRUE(below || !(*lb)["holds"].get<bool>()) << lb->dump();
   }
@@ -105,7 +113,9 @@ TEST(Study, ReducedStudyHoldsItsClaimsAndWritesConsistentFigureData) {
     for (const auto& h : cover)
       for (const auto& e : env)
         if (std::abs(e[0] - h[1]) < 1e-9) {
-          const auto row = std::find_if(term.begin(), term.end(), [&](const auto& q) { return std::abs(q[0] - e[0]) < 1e-9; });
+          const auto row = std::find_if(term.begin(), term.end(), [&](const auto& q) {
+            return std::abs(q[0] - e[0]) < 1e-9;
+          });
           ASSERT_NE(row, term.end()) << "t = " << e[0];
           EXPECT_LE(std::max(std::abs(e[1]), std::abs(e[2])), h[4] + (*row)[1]) << "t = " << e[0];
           ++checked;
@@ -117,13 +127,20 @@ TEST(Study, ReducedStudyHoldsItsClaimsAndWritesConsistentFigureData) {
   // |dh| over 21 airspeeds that include the ends, is at least their difference at every time.
   {
     const std::string low = temp_dir("study_v9"), nominal = temp_dir("study_v10");
-    const std::string quiet = " --set scenario.wind.enabled=false --set scenario.sensors.noise=false";
-    ASSERT_EQ(run_hale("sim --scenario data/scenarios/takeoff.yaml" + quiet + " --set scenario.initial.veas_mps=9 --out " + low).exit_code, 0);
-    ASSERT_EQ(run_hale("sim --scenario data/scenarios/takeoff.yaml" + quiet + " --out " + nominal).exit_code, 0);
+    const std::string quiet =
+        " --set scenario.wind.enabled=false --set scenario.sensors.noise=false";
+    ASSERT_EQ(run_hale("sim --scenario data/scenarios/takeoff.yaml" + quiet +
+                       " --set scenario.initial.veas_mps=9 --out " + low)
+                  .exit_code,
+              0);
+    ASSERT_EQ(run_hale("sim --scenario data/scenarios/takeoff.yaml" + quiet + " --out " + nominal)
+                  .exit_code,
+              0);
     std::vector<std::string> head;
     const auto a = read_rows(low + "/timeseries.csv", &head);
     const auto b = read_rows(nominal + "/timeseries.csv");
-    const auto col = static_cast<std::size_t>(std::find(head.begin(), head.end(), "altitude_m") - head.begin());
+    const auto col =
+        static_cast<std::size_t>(std::find(head.begin(), head.end(), "altitude_m") - head.begin());
     ASSERT_LT(col, head.size());
     ASSERT_EQ(a.size(), term.size());
     double largest = 0.0;
@@ -179,24 +196,30 @@ TEST(Study, ReducedStudyHoldsItsClaimsAndWritesConsistentFigureData) {
   }
   // Fig. 8 data: the replayed wind has the disturbance norm (trapezoidal quadrature).
   const int sign = steps["5-worst-case"]["down"]["sign"].get<double>() > 0 ? 1 : -1;
-  const auto wind = read_rows(dir + "/5-worst-case/wind_" + std::string(sign > 0 ? "plus" : "minus") + ".csv");
+  const auto wind =
+      read_rows(dir + "/5-worst-case/wind_" + std::string(sign > 0 ? "plus" : "minus") + ".csv");
   double energy = 0.0;
   for (std::size_t i = 1; i < wind.size(); ++i)
-    energy += 0.5 * (wind[i][1] * wind[i][1] + wind[i - 1][1] * wind[i - 1][1]) * (wind[i][0] - wind[i - 1][0]);
+    energy += 0.5 * (wind[i][1] * wind[i][1] + wind[i - 1][1] * wind[i - 1][1]) *
+              (wind[i][0] - wind[i - 1][0]);
   EXPECT_NEAR(std::sqrt(energy), norm, 2e-3 * norm);
-  for (const char* f : {"fig7_bound_vs_b", "fig8_worst_case_replay", "fig9a_cdf", "fig9b_envelope"}) {
+  for (const char* f :
+       {"fig7_bound_vs_b", "fig8_worst_case_replay", "fig9a_cdf", "fig9b_envelope"}) {
     EXPECT_TRUE(is_png(dir + "/figures/" + f + ".png")) << f;
     EXPECT_TRUE(std::filesystem::exists(dir + "/figures/" + f + ".svg")) << f;
   }
   std::ifstream report(dir + "/report.md");
-  const std::string text((std::istreambuf_iterator<char>(report)), std::istreambuf_iterator<char>());
+  const std::string text((std::istreambuf_iterator<char>(report)),
+                         std::istreambuf_iterator<char>());
   EXPECT_NE(text.find(all ? "All claims hold" : "A CLAIM FAILS"), std::string::npos);
   EXPECT_NE(text.find("## Lower and upper bounds"), std::string::npos);
 
   // --resume keeps every finished step and reproduces the claims.
-  const CliResult again = run_hale("study --config " + config + " --out " + dir + " --resume" + kReduced);
+  const CliResult again =
+      run_hale("study --config " + config + " --out " + dir + " --resume" + kReduced);
   ASSERT_EQ(again.exit_code, r.exit_code) << again.output;
-  EXPECT_NE(again.output.find("[6/7] Monte-Carlo campaign: done before, kept"), std::string::npos) << again.output;
+  EXPECT_NE(again.output.find("[6/7] Monte-Carlo campaign: done before, kept"), std::string::npos)
+      << again.output;
   EXPECT_EQ(read_json(dir + "/claims.json"), claims);
   // Without --resume an existing study is not overwritten; with other settings it is not resumed.
   EXPECT_EQ(run_hale("study --config " + config + " --out " + dir + kReduced).exit_code, 2);
@@ -209,13 +232,16 @@ TEST(Study, ReducedStudyHoldsItsClaimsAndWritesConsistentFigureData) {
 TEST(Study, BadStudyFileNamesTheKey) {
   const std::string dir = temp_dir("study_bad");
   const std::string config = std::string(HALE_SOURCE_DIR) + "/data/studies/takeoff.yaml";
-  const CliResult r = run_hale("study --config " + config + " --out " + dir + " --set iqc.design_bound=1.5");
+  const CliResult r =
+      run_hale("study --config " + config + " --out " + dir + " --set iqc.design_bound=1.5");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("iqc.design_bound"), std::string::npos) << r.output;
-  const CliResult h = run_hale("study --config " + config + " --out " + dir + " --set 'iqc.horizons_s=[5, 3]'");
+  const CliResult h =
+      run_hale("study --config " + config + " --out " + dir + " --set 'iqc.horizons_s=[5, 3]'");
   EXPECT_EQ(h.exit_code, 2) << h.output;
   EXPECT_NE(h.output.find("horizons_s"), std::string::npos) << h.output;
-  const CliResult s = run_hale("study --config " + config + " --out " + dir + " --set iqc.trajectory_cover.samples=1");
+  const CliResult s = run_hale("study --config " + config + " --out " + dir +
+                               " --set iqc.trajectory_cover.samples=1");
   EXPECT_EQ(s.exit_code, 2) << s.output;
   EXPECT_NE(s.output.find("iqc.trajectory_cover.samples"), std::string::npos) << s.output;
 
@@ -228,13 +254,15 @@ TEST(Study, BadStudyFileNamesTheKey) {
     ASSERT_NE(at, std::string::npos) << from;
     text.replace(at, from.size(), to);
   };
-  replace("scenario: ../scenarios/takeoff.yaml", "scenario: " + std::string(HALE_SOURCE_DIR) + "/data/scenarios/takeoff.yaml");
+  replace("scenario: ../scenarios/takeoff.yaml",
+          "scenario: " + std::string(HALE_SOURCE_DIR) + "/data/scenarios/takeoff.yaml");
   replace("distribution: uniform\n    reference: offset\n    min: -1.0\n    max: 1.0",
           "distribution: normal\n    reference: offset\n    mean: 0.0\n    sigma: 0.3");
   const std::string normal_dir = temp_dir("study_normal");
   std::filesystem::create_directories(normal_dir);
   std::ofstream(normal_dir + "/campaign.yaml") << text;
-  const CliResult n = run_hale("study --config " + config + " --out " + normal_dir + "/out --set campaign=" + normal_dir + "/campaign.yaml");
+  const CliResult n = run_hale("study --config " + config + " --out " + normal_dir +
+                               "/out --set campaign=" + normal_dir + "/campaign.yaml");
   EXPECT_EQ(n.exit_code, 2) << n.output;
   EXPECT_NE(n.output.find("iqc.trajectory_cover.key"), std::string::npos) << n.output;
   EXPECT_NE(n.output.find("unbounded normal"), std::string::npos) << n.output;

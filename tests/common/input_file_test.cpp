@@ -3,12 +3,12 @@
 #include "common/input_file.hpp"
 
 #include <gtest/gtest.h>
-#include <sys/stat.h>
-#include <sys/types.h>
 
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <sys/stat.h>
+#include <sys/types.h>
 
 #include "common/csv.hpp"
 #include "common/error.hpp"
@@ -24,7 +24,8 @@ class InputFiles : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = hale::testing::scratch_root() /
-           ("hale_input_files_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("hale_input_files_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }

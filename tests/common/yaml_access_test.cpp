@@ -8,8 +8,9 @@ namespace hale {
 namespace {
 
 YAML::Node doc() {
-  return YAML::Load("mass:\n  mass_kg: 136\n  cg_m: [0.1, 0, 0]\nwing:\n  stations:\n"
-                    "    - {y_m: 0, chord_m: 1.2}\n    - {y_m: 13.5, chord_m: 0.6}\nname: hale\n");
+  return YAML::Load(
+      "mass:\n  mass_kg: 136\n  cg_m: [0.1, 0, 0]\nwing:\n  stations:\n"
+      "    - {y_m: 0, chord_m: 1.2}\n    - {y_m: 13.5, chord_m: 0.6}\nname: hale\n");
 }
 
 TEST(YamlAccess, OverrideReplacesExistingScalarAndListElement) {

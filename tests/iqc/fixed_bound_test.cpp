@@ -43,7 +43,8 @@ TEST(FixedBound, SetBoundChangesOnlyTheBlocksThatAreNotFixed) {
   EXPECT_EQ(p.uncertainty.blocks()[0]->bound(), 0.7);
   EXPECT_EQ(p.uncertainty.blocks()[1]->bound(), 1.0);
   EXPECT_EQ(fixed_bound_blocks(p), std::vector<std::size_t>{1});
-  const nlohmann::json described = p.uncertainty.describe(std::vector<double>(p.uncertainty.num_parameters(), 0.0));
+  const nlohmann::json described =
+      p.uncertainty.describe(std::vector<double>(p.uncertainty.num_parameters(), 0.0));
   EXPECT_FALSE(described[0].contains("fixed_bound"));
   EXPECT_TRUE(described[1]["fixed_bound"].get<bool>());
 }

@@ -322,9 +322,10 @@ TEST(RobustBound, SeededPolishOnlyReachesTheFullSearchOptimum) {
   EXPECT_LE(warm.gamma, full.gamma * (1.0 + 1e-3));
   EXPECT_GE(warm.gamma, warm.sampled_lower * (1.0 - kSolverSlack));
   EXPECT_LT(warm.riccati_solves, full.riccati_solves);
-  std::printf("[ measured ] polish from the b = 0.45 optimum: gamma %.7g (full search %.7g), "
-              "%ld solves (full search %ld)\n",
-              warm.gamma, full.gamma, warm.riccati_solves, full.riccati_solves);
+  std::printf(
+      "[ measured ] polish from the b = 0.45 optimum: gamma %.7g (full search %.7g), "
+      "%ld solves (full search %ld)\n",
+      warm.gamma, full.gamma, warm.riccati_solves, full.riccati_solves);
 
   // A multiplier with no feasible gamma (the box's corners, tried in turn), as the seed.
   const std::vector<ParameterSpec> box = p.uncertainty.parameters();

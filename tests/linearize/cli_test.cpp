@@ -35,9 +35,9 @@ std::string hale_exe() {
 CliRun run(const std::string& args) {
   CliRun r;
   // One file per test process: ctest runs the tests of this file concurrently.
-  const std::string err_file = (hale::testing::scratch_root() /
-                                ("hale_linearize_cli." + std::to_string(getpid()) + ".err"))
-                                   .string();
+  const std::string err_file =
+      (hale::testing::scratch_root() / ("hale_linearize_cli." + std::to_string(getpid()) + ".err"))
+          .string();
   FILE* pipe = popen((hale_exe() + " " + args + " 2>" + err_file).c_str(), "r");
   if (pipe == nullptr) return r;
   char buf[4096];
@@ -66,7 +66,8 @@ void expect_bad(const std::string& args, std::initializer_list<const char*> frag
 
 TEST(LinearizeCli, BadInputNamesTheOptionAndExits2) {
   const std::string out = temp("bad");
-  expect_bad("linearize " + kTakeoff + " --out " + out + " --order -1", {"order", "-1", "[0, 1000]"});
+  expect_bad("linearize " + kTakeoff + " --out " + out + " --order -1",
+             {"order", "-1", "[0, 1000]"});
   expect_bad("linearize " + kTakeoff + " --out " + out + " --grid-s 0.03",
              {"0.03", "whole number"});
   expect_bad("linearize " + kTakeoff + " --out " + out + " --bound 1.5", {"bound", "0 < b < 1"});
@@ -96,7 +97,8 @@ TEST(LinearizeCli, MarginsReportADiskConsistentWithItsBound) {
 TEST(LinearizeCli, WrittenProblemRunsInTheIqcEngineWithTheGramianNominalGain) {
   const std::string out = temp("problem");
   // The disk alone (the covered problem has its own test below, and costs ten times more).
-  const CliRun lin = run("linearize " + kTakeoff + " --out " + out + " --order 12 --no-parameter-channels --json");
+  const CliRun lin =
+      run("linearize " + kTakeoff + " --out " + out + " --order 12 --no-parameter-channels --json");
   ASSERT_EQ(lin.exit_code, 0) << lin.all;
   const auto summary = nlohmann::json::parse(lin.out);
   const double gramian = summary["nominal_gain"]["analysis_model_m_per_unit_d"].get<double>();
@@ -134,7 +136,9 @@ hale::linearize::StateSpace sample_model(const hale::iqc::LtvSystem& system, std
 TEST(LinearizeCli, CoveredBoundIsAboveTheDiskBoundAndEveryCornerOfTheParameterBox) {
   const std::string covered = temp("covered"), disk = temp("disk");
   ASSERT_EQ(run("linearize " + kTakeoff + " --out " + covered + " --order 12").exit_code, 0);
-  ASSERT_EQ(run("linearize " + kTakeoff + " --out " + disk + " --order 12 --no-parameter-channels").exit_code, 0);
+  ASSERT_EQ(run("linearize " + kTakeoff + " --out " + disk + " --order 12 --no-parameter-channels")
+                .exit_code,
+            0);
   const auto bound_of = [](const std::string& dir) {
     const CliRun r = run("iqc --problem " + dir + "/problem.yaml --json");
     EXPECT_EQ(r.exit_code, 0) << r.all;
@@ -151,16 +155,17 @@ TEST(LinearizeCli, CoveredBoundIsAboveTheDiskBoundAndEveryCornerOfTheParameterBo
   ASSERT_EQ(p.nw, 3);
   using hale::linearize::DerivativeFactor;
   const std::vector<hale::linearize::ParameterChannel> channels = {{DerivativeFactor::kCmAlpha},
-                                                                  {DerivativeFactor::kCmQ}};
+                                                                   {DerivativeFactor::kCmQ}};
   for (double da : {-1.0, 1.0})
     for (double dq : {-1.0, 1.0}) {
       hale::linearize::LtvModel model;
       model.time_s = p.plant.time_s();
       for (std::size_t k = 0; k < p.plant.samples().size(); ++k)
-        model.models.push_back(hale::linearize::close_parameter_channels(sample_model(p.plant, k), channels, {da, dq}));
+        model.models.push_back(hale::linearize::close_parameter_channels(sample_model(p.plant, k),
+                                                                         channels, {da, dq}));
       const hale::iqc::LtvSystem closed = hale::linearize::to_ltv_system(model);
-      const auto gain = hale::linearize::final_time_gain(closed, {closed.nu() - 1}, {closed.ny() - 1},
-                                                        p.horizon.t0_s, p.horizon.tf_s);
+      const auto gain = hale::linearize::final_time_gain(
+          closed, {closed.nu() - 1}, {closed.ny() - 1}, p.horizon.t0_s, p.horizon.tf_s);
       ASSERT_TRUE(gain.ok) << gain.reason;
       EXPECT_LE(gain.gain * p.disturbance_norm, b_covered) << "corner (" << da << ", " << dq << ")";
     }
@@ -174,7 +179,8 @@ TEST(LinearizeCli, ClosedChannelsOfTheWrittenSystemEqualTheLinearisationWithTheF
   const std::string lft = temp("lft"), set = temp("set");
   ASSERT_EQ(run("linearize " + kTakeoff + " --grid-s 0.5 --out " + lft).exit_code, 0);
   ASSERT_EQ(run("linearize " + kTakeoff + " --grid-s 0.5 --out " + set +
-                " --set aircraft.uncertainty.cm_alpha_factor=0.85 --reference-trajectory --no-parameter-channels")
+                " --set aircraft.uncertainty.cm_alpha_factor=0.85 --reference-trajectory "
+                "--no-parameter-channels")
                 .exit_code,
             0);
   const hale::iqc::LtvSystem a = hale::iqc::read_system_file(lft + "/analysis.mat");
@@ -183,7 +189,7 @@ TEST(LinearizeCli, ClosedChannelsOfTheWrittenSystemEqualTheLinearisationWithTheF
   ASSERT_EQ(a.state_names, b.state_names);
   using hale::linearize::DerivativeFactor;
   const std::vector<hale::linearize::ParameterChannel> channels = {{DerivativeFactor::kCmAlpha},
-                                                                  {DerivativeFactor::kCmQ}};
+                                                                   {DerivativeFactor::kCmQ}};
   double worst = 0.0;
   for (std::size_t k = 0; k < a.samples().size(); ++k) {
     const hale::linearize::StateSpace closed =
@@ -193,7 +199,8 @@ TEST(LinearizeCli, ClosedChannelsOfTheWrittenSystemEqualTheLinearisationWithTheF
     const auto& want = b.samples()[k];
     for (const auto& [got, ref] : {std::pair{&closed.a, &want.A}, std::pair{&closed.b, &want.B},
                                    std::pair{&closed.c, &want.C}, std::pair{&closed.d, &want.D}})
-      worst = std::max(worst, (*got - *ref).cwiseAbs().maxCoeff() / std::max(ref->cwiseAbs().maxCoeff(), 1e-300));
+      worst = std::max(worst, (*got - *ref).cwiseAbs().maxCoeff() /
+                                  std::max(ref->cwiseAbs().maxCoeff(), 1e-300));
   }
   EXPECT_LE(worst, 1e-6);
 }

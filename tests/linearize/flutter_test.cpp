@@ -4,9 +4,8 @@
 // against the p-k method with Theodorsen's exact function.
 #include "linearize/flutter.hpp"
 
-#include <gtest/gtest.h>
-
 #include <Eigen/Eigenvalues>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
@@ -28,7 +27,7 @@ const std::string kGolandFile = "data/goland/goland-wing.yaml";
 // Published results for the Goland wing (strip theory, Theodorsen aerodynamics, sea-level air
 // 1.225 kg/m^3, the density of the shipped file). Goland, "The flutter of a uniform cantilever
 // wing", J. Appl. Mech. 12(4), 1945, A197-A208:
-constexpr double kGolandFlutterSpeedMps = 137.2;     // 450 ft/s
+constexpr double kGolandFlutterSpeedMps = 137.2;  // 450 ft/s
 constexpr double kGolandFlutterFrequencyRadps = 70.7;
 // Patil, Hodges & Cesnik, J. Aircraft 38(1), 2001 (intrinsic beam, finite-state aerodynamics):
 constexpr double kPatilFlutterSpeedMps = 135.6;
@@ -43,8 +42,8 @@ constexpr double kPublishedBending1Radps = 49.6;
 constexpr double kPublishedTorsion1Radps = 97.0;
 constexpr double kPublishedBending2Radps = 248.5;
 constexpr double kPublishedTolerance = 0.035;
-constexpr double kExactTolerance = 0.005;      // FE with 24 elements against the exact solution
-constexpr double kFrequencyTolerance = 0.01;   // against uncoupled beam theory
+constexpr double kExactTolerance = 0.005;     // FE with 24 elements against the exact solution
+constexpr double kFrequencyTolerance = 0.01;  // against uncoupled beam theory
 
 // Goland's wing data, SI.
 constexpr double kSpanM = 6.096;
@@ -208,7 +207,8 @@ TEST(FlutterGoland, VacuumEigenvaluesAreTheStructuralOnes) {
     const double omega = in_vacuo_radps(m, j);
     double nearest = 1e300;
     for (Eigen::Index i = 0; i < eig.eigenvalues().size(); ++i)
-      nearest = std::min(nearest, std::abs(eig.eigenvalues()(i) - std::complex<double>(0.0, omega)));
+      nearest =
+          std::min(nearest, std::abs(eig.eigenvalues()(i) - std::complex<double>(0.0, omega)));
     EXPECT_LT(nearest, kEigenTol * omega) << m.mode_labels[static_cast<std::size_t>(j)];
   }
   // The lags decouple: R. T. Jones's rates 0.0455 and 0.3 per semi-chord travelled.
@@ -245,7 +245,8 @@ TEST(FlutterGoland, NearZeroAirspeedOnlyTheApparentMassRemains) {
     const double omega = std::sqrt(wet.eigenvalues()(j));
     double nearest = 1e300;
     for (Eigen::Index i = 0; i < eig.eigenvalues().size(); ++i)
-      nearest = std::min(nearest, std::abs(eig.eigenvalues()(i) - std::complex<double>(0.0, omega)));
+      nearest =
+          std::min(nearest, std::abs(eig.eigenvalues()(i) - std::complex<double>(0.0, omega)));
     EXPECT_LT(nearest, 1e-6 * omega) << "mode " << j;
   }
   EXPECT_LT(std::sqrt(wet.eigenvalues()(0)), in_vacuo_radps(m, 0)) << "the air adds mass";

@@ -35,10 +35,9 @@ TEST(MirrorLags, EveryResponseIsUnchangedAndTheLongitudinalLoopNeedsNoAntisymmet
   }
 
   remove_round_off(mirror);
-  const StateSpace g =
-      analysis_loop(mirror.model,
-                    fcs::continuous_law(testing::shipped_laws(), fcs::Mode::kFlightPath, false),
-                    d.aircraft().sensors, LoopOptions{});
+  const StateSpace g = analysis_loop(
+      mirror.model, fcs::continuous_law(testing::shipped_laws(), fcs::Mode::kFlightPath, false),
+      d.aircraft().sensors, LoopOptions{});
   const StateSpace kept = g.keep_states(structurally_needed_states({&g}));
   const auto& labels = aircraft->structure.labels();
   int symmetric_lags = 0;

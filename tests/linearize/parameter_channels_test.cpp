@@ -7,9 +7,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <cstdio>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -65,7 +65,8 @@ TEST(ParameterChannels, ClosedLftIsTheLinearisationWithTheFactorAlongTheSameTraj
 
   // Each end of each range, a corner of the box, and a point inside it (the LFT is affine in
   // the factors, so any delta must match, not only the ends).
-  const std::vector<std::vector<double>> deltas = {{-1, 0}, {1, 0}, {0, -1}, {0, 1}, {1, -1}, {0.5, 0.25}};
+  const std::vector<std::vector<double>> deltas = {{-1, 0}, {1, 0},  {0, -1},
+                                                   {0, 1},  {1, -1}, {0.5, 0.25}};
   for (const auto& delta : deltas) {
     const double k_alpha = 1.0 + 0.15 * delta[0], k_q = 1.0 + 0.15 * delta[1];
     const sim::Scenario other = sim::load_scenario(
@@ -81,26 +82,33 @@ TEST(ParameterChannels, ClosedLftIsTheLinearisationWithTheFactorAlongTheSameTraj
     // so the first alone would pass for a wrong channel too).
     double worst = 0.0, worst_of_change = 0.0, smallest_change = 1.0;
     for (std::size_t k = 0; k < lft.grid.size(); ++k) {
-      const StateSpace closed = close_parameter_channels(lft.loop_full.models[k], lft.parameters, delta);
+      const StateSpace closed =
+          close_parameter_channels(lft.loop_full.models[k], lft.parameters, delta);
       const StateSpace& want = direct.loop_full.models[k];
       ASSERT_EQ(closed.state_names, want.state_names);
       ASSERT_EQ(closed.input_names, want.input_names);
       ASSERT_EQ(closed.output_names, want.output_names);
-      const StateSpace nominal = close_parameter_channels(lft.loop_full.models[k], lft.parameters, {0.0, 0.0});
-      for (const auto& [got, ref, nom] : {std::tuple{&closed.a, &want.a, &nominal.a}, std::tuple{&closed.b, &want.b, &nominal.b},
-                                          std::tuple{&closed.c, &want.c, &nominal.c}, std::tuple{&closed.d, &want.d, &nominal.d}}) {
+      const StateSpace nominal =
+          close_parameter_channels(lft.loop_full.models[k], lft.parameters, {0.0, 0.0});
+      for (const auto& [got, ref, nom] :
+           {std::tuple{&closed.a, &want.a, &nominal.a}, std::tuple{&closed.b, &want.b, &nominal.b},
+            std::tuple{&closed.c, &want.c, &nominal.c},
+            std::tuple{&closed.d, &want.d, &nominal.d}}) {
         worst = std::max(worst, largest_relative_difference(*got, *ref));
         const double change = (*ref - *nom).cwiseAbs().maxCoeff();
         if (change > 0.0) {
           worst_of_change = std::max(worst_of_change, (*got - *ref).cwiseAbs().maxCoeff() / change);
-          smallest_change = std::min(smallest_change, change / std::max(ref->cwiseAbs().maxCoeff(), 1e-300));
+          smallest_change =
+              std::min(smallest_change, change / std::max(ref->cwiseAbs().maxCoeff(), 1e-300));
         }
       }
     }
     EXPECT_LE(worst, 1e-6) << "delta = (" << delta[0] << ", " << delta[1] << ")";
     EXPECT_LE(worst_of_change, 1e-6) << "delta = (" << delta[0] << ", " << delta[1] << ")";
-    std::printf("delta = (%g, %g): largest difference %.3g of the largest entry, %.3g of the factor's change (which is %.3g of the largest entry at least)\n",
-                delta[0], delta[1], worst, worst_of_change, smallest_change);
+    std::printf(
+        "delta = (%g, %g): largest difference %.3g of the largest entry, %.3g of the factor's "
+        "change (which is %.3g of the largest entry at least)\n",
+        delta[0], delta[1], worst, worst_of_change, smallest_change);
   }
 }
 
@@ -110,7 +118,8 @@ TEST(ParameterChannels, AnUnboundedDispersionOrAnUncoveredFactorIsBadInput) {
   std::filesystem::create_directories(dir);
   const auto write = [&](const std::string& name, const std::string& dispersion) {
     const std::string path = dir + "/" + name;
-    std::ofstream(path) << "name: t\nruns: 2\nmaster_seed: 1\nscenario: " << kScenario << "\ndispersions:\n"
+    std::ofstream(path) << "name: t\nruns: 2\nmaster_seed: 1\nscenario: " << kScenario
+                        << "\ndispersions:\n"
                         << dispersion;
     return path;
   };
@@ -122,24 +131,25 @@ TEST(ParameterChannels, AnUnboundedDispersionOrAnUncoveredFactorIsBadInput) {
     }
     return std::string("no error");
   };
-  const std::string normal =
-      message(write("normal.yaml",
-                    "  - {key: aircraft.uncertainty.cm_alpha_factor, distribution: normal, reference: relative, "
-                    "mean: 0, sigma: 0.05}\n"));
+  const std::string normal = message(write(
+      "normal.yaml",
+      "  - {key: aircraft.uncertainty.cm_alpha_factor, distribution: normal, reference: relative, "
+      "mean: 0, sigma: 0.05}\n"));
   EXPECT_NE(normal.find("aircraft.uncertainty.cm_alpha_factor"), std::string::npos) << normal;
   EXPECT_NE(normal.find("bounded distribution"), std::string::npos) << normal;
-  const std::string stiffness =
-      message(write("stiffness.yaml",
-                    "  - {key: aircraft.uncertainty.stiffness_factor, distribution: uniform, reference: relative, "
-                    "min: -0.1, max: 0.1}\n"));
-  EXPECT_NE(stiffness.find("aircraft.uncertainty.stiffness_factor"), std::string::npos) << stiffness;
+  const std::string stiffness = message(write("stiffness.yaml",
+                                              "  - {key: aircraft.uncertainty.stiffness_factor, "
+                                              "distribution: uniform, reference: relative, "
+                                              "min: -0.1, max: 0.1}\n"));
+  EXPECT_NE(stiffness.find("aircraft.uncertainty.stiffness_factor"), std::string::npos)
+      << stiffness;
   EXPECT_NE(stiffness.find("parameter channels carry"), std::string::npos) << stiffness;
   // The campaign's own checks hold here too (one reader): a range that excludes the nominal factor
   // (1.05 to 1.15 of 1) is refused, as `hale mc` refuses it, instead of being covered as given.
-  const std::string off_nominal =
-      message(write("off_nominal.yaml",
-                    "  - {key: aircraft.uncertainty.cm_q_factor, distribution: uniform, reference: relative, "
-                    "min: 0.05, max: 0.15}\n"));
+  const std::string off_nominal = message(write(
+      "off_nominal.yaml",
+      "  - {key: aircraft.uncertainty.cm_q_factor, distribution: uniform, reference: relative, "
+      "min: 0.05, max: 0.15}\n"));
   EXPECT_NE(off_nominal.find("contain the nominal"), std::string::npos) << off_nominal;
   EXPECT_NE(off_nominal.find("dispersions.0"), std::string::npos) << off_nominal;
 }

@@ -205,8 +205,8 @@ namespace {
 // its own group.
 TEST(Residualisation, UnsteadyLagsGroupBySurfaceAndLag) {
   const std::vector<std::string> names = {
-      "plant.wing_strip01_wagner_lag_1_mps",   "plant.wing_strip02_wagner_lag_1_mps",
-      "plant.wing_strip01_kuessner_lag_3_mps", "plant.horizontal_tail_strip04_wagner_lag_1_mps",
+      "plant.wing_strip01_wagner_lag_1_mps",    "plant.wing_strip02_wagner_lag_1_mps",
+      "plant.wing_strip01_kuessner_lag_3_mps",  "plant.horizontal_tail_strip04_wagner_lag_1_mps",
       "plant.horizontal_tail_downwash_lag_rad", "plant.eta3"};
   StateSpace m;
   const auto n = static_cast<Eigen::Index>(names.size());
@@ -231,7 +231,6 @@ TEST(Residualisation, UnsteadyLagsGroupBySurfaceAndLag) {
       {"plant mode 3", {5}}};
   EXPECT_EQ(got, expected);
 }
-
 
 // Two groups each stable alone whose joint block is not (A_ff = [-2 3; 3 -1.5] has the eigenvalue
 // (-3.5 + sqrt(36.25)) / 2 = 1.26 > 0): the plan takes the faster one and leaves the other, so

@@ -171,7 +171,6 @@ TEST(TakeoffAnalysis, WindNormCoversEveryGustOfTheCampaign) {
     }
 }
 
-
 // Symmetric flight decouples the lateral states exactly, at every take-off airspeed of the
 // campaign's range; the round-off of the finite differences must not couple them. At 10.75 m/s
 // it did (entries of 1.2e-8 of their rows survived the former threshold 1e-9): 57 states were

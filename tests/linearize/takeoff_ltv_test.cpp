@@ -39,15 +39,15 @@ struct Takeoff {
 };
 
 Takeoff make_takeoff(const Overrides& overrides) {
-    Takeoff r;
-    r.scenario = sim::load_scenario(testing::source_path("data/scenarios/takeoff.yaml"), overrides);
-    r.run = fly_nominal(r.scenario);
-    if (!r.run.ok) throw std::runtime_error(r.run.reason);
-    r.dynamics = std::make_unique<sim::Dynamics>(r.scenario.aircraft);
-    r.grid = uniform_grid(r.scenario.release_s, r.scenario.end_s, kGridS);
-    r.plant = linearize_along(*r.dynamics, NominalTrajectory(*r.dynamics, r.run.result), r.grid);
-    for (auto& p : r.plant.points) remove_round_off(p);
-    return r;
+  Takeoff r;
+  r.scenario = sim::load_scenario(testing::source_path("data/scenarios/takeoff.yaml"), overrides);
+  r.run = fly_nominal(r.scenario);
+  if (!r.run.ok) throw std::runtime_error(r.run.reason);
+  r.dynamics = std::make_unique<sim::Dynamics>(r.scenario.aircraft);
+  r.grid = uniform_grid(r.scenario.release_s, r.scenario.end_s, kGridS);
+  r.plant = linearize_along(*r.dynamics, NominalTrajectory(*r.dynamics, r.run.result), r.grid);
+  for (auto& p : r.plant.points) remove_round_off(p);
+  return r;
 }
 
 const Takeoff& takeoff() {
@@ -123,10 +123,11 @@ TEST(TakeoffLtv, ClosedLoopMatchesNonlinearResponseToSmallInputs) {
 TEST(TakeoffLtv, ClosedLoopMatchesNonlinearResponseWithUnsteadyAerodynamics) {
   const auto start = std::chrono::steady_clock::now();
   const Takeoff& t = unsteady_takeoff();
-  std::printf("[ measured ] unsteady takeoff: %d plant states, nominal flight and linearisation on "
-              "%zu points %.2f s\n",
-              t.dynamics->layout().size(), t.grid.size(),
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  std::printf(
+      "[ measured ] unsteady takeoff: %d plant states, nominal flight and linearisation on "
+      "%zu points %.2f s\n",
+      t.dynamics->layout().size(), t.grid.size(),
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   expect_closed_loop_matches_nonlinear(t);
 }
 

@@ -99,7 +99,8 @@ TEST(Gust, LoadsAmplitudeOrEnergyAndDirections) {
 TEST(Gust, SignMinusOneReversesTheDirection) {
   // "up" with sign -1 is the downdraft "down" (NED +z); the amplitude keeps its energy.
   const GustParams down = load_gust(YamlMap(
-      YAML::Load("{gradient_m: 10, energy_m3ps2: 1.2, start_s: 8, direction: up, sign: -1}"), "g.yaml"));
+      YAML::Load("{gradient_m: 10, energy_m3ps2: 1.2, start_s: 8, direction: up, sign: -1}"),
+      "g.yaml"));
   EXPECT_EQ(down.direction_e, Eigen::Vector3d(0, 0, 1));
   EXPECT_NEAR(gust_spatial_energy(down.amplitude_mps, down.gradient_m), 1.2, 1e-14);
   EXPECT_GT(gust_velocity_e(down, 10.0).z(), 0.0);  // mid-gust: blowing down

@@ -5,7 +5,6 @@
 // (docs/aircraft-format*.md, docs/fcs-format.md); the flight-control laws and the scenario are
 // read by the hale executable, so their cases run it (and skip when it is not built).
 #include <gtest/gtest.h>
-
 #include <yaml-cpp/yaml.h>
 
 #include <array>
@@ -80,13 +79,24 @@ TEST(InputRanges, AircraftFile) {
       {"reference.span_m", "500.001", "500", "aircraft.yaml", "reference.span_m", "(0, 500]"},
       {"reference.area_m2", "0", "1e-06", "aircraft.yaml", "reference.area_m2", "(0, 10000]"},
       {"reference.chord_m", "100.001", "100", "aircraft.yaml", "reference.chord_m", "(0, 100]"},
-      {"mass.mass_kg", "1000001", "1000000", "aircraft.yaml", "mass.mass_kg", "(0, 1e+06]",
-       {{"mass", "{mass_kg: 136, cg_m: [-0.3, 0, 0.1], inertia_kgm2: {ixx: 2800, iyy: 230, "
-                 "izz: 3030, ixz: 15}}"}}},
-      {"mass.inertia_kgm2.iyy", "10000000001", "10000000000", "aircraft.yaml",
-       "mass.inertia_kgm2.iyy", "(0, 1e+10]",
-       {{"mass", "{mass_kg: 136, cg_m: [-0.3, 0, 0.1], inertia_kgm2: {ixx: 2800, iyy: 230, "
-                 "izz: 3030, ixz: 15}}"}}},
+      {"mass.mass_kg",
+       "1000001",
+       "1000000",
+       "aircraft.yaml",
+       "mass.mass_kg",
+       "(0, 1e+06]",
+       {{"mass",
+         "{mass_kg: 136, cg_m: [-0.3, 0, 0.1], inertia_kgm2: {ixx: 2800, iyy: 230, "
+         "izz: 3030, ixz: 15}}"}}},
+      {"mass.inertia_kgm2.iyy",
+       "10000000001",
+       "10000000000",
+       "aircraft.yaml",
+       "mass.inertia_kgm2.iyy",
+       "(0, 1e+10]",
+       {{"mass",
+         "{mass_kg: 136, cg_m: [-0.3, 0, 0.1], inertia_kgm2: {ixx: 2800, iyy: 230, "
+         "izz: 3030, ixz: 15}}"}}},
       {"surfaces.0.stations.1.chord_m", "100.001", "100", "aircraft.yaml",
        "surfaces.0.stations.1.chord_m", "(0, 100]"},
       {"surfaces.0.stations.1.chord_m", "0", "1e-06", "aircraft.yaml",
@@ -108,8 +118,7 @@ Overrides heavy_wing(double mass_kgpm, double inertia_kgm2pm, double cg_offset_m
       "ei_flap_nm2: 1e12, ei_lag_nm2: 1e12, gj_nm2: 1e12, ea_n: 1e12, mass_per_length_kgpm: " +
       std::to_string(mass_kgpm) + ", torsional_inertia_kgm2pm: " + std::to_string(inertia_kgm2pm) +
       ", cg_offset_m: " + std::to_string(cg_offset_m);
-  return {{"structure.beam.stations",
-           "[{y_m: 0, " + station + "}, {y_m: 13.5, " + station + "}]"}};
+  return {{"structure.beam.stations", "[{y_m: 0, " + station + "}, {y_m: 13.5, " + station + "}]"}};
 }
 
 TEST(InputRanges, StructureFile) {
@@ -118,17 +127,21 @@ TEST(InputRanges, StructureFile) {
        "beam.stations.1.ei_flap_nm2", "(0, 1e+12]"},
       {"structure.beam.stations.1.mass_per_length_kgpm", "100001", "100000", "structure.yaml",
        "beam.stations.1.mass_per_length_kgpm", "(0, 100000]", heavy_wing(100000, 1000000, 0)},
-      {"structure.beam.stations.1.torsional_inertia_kgm2pm", "1000001", "1000000",
-       "structure.yaml", "beam.stations.1.torsional_inertia_kgm2pm", "(0, 1e+06]",
-       heavy_wing(100000, 1000000, 0)},
+      {"structure.beam.stations.1.torsional_inertia_kgm2pm", "1000001", "1000000", "structure.yaml",
+       "beam.stations.1.torsional_inertia_kgm2pm", "(0, 1e+06]", heavy_wing(100000, 1000000, 0)},
       {"structure.beam.stations.1.cg_offset_m", "-10.001", "-10", "structure.yaml",
        "beam.stations.1.cg_offset_m", "[-10, 10]", heavy_wing(10000, 1000000, -10)},
       {"structure.lumped_masses.0.mass_kg", "1000001", "1000000", "structure.yaml",
        "lumped_masses.0.mass_kg", "(0, 1e+06]"},
       {"structure.lumped_masses.0.ixx_kgm2", "10000000001", "10000000000", "structure.yaml",
        "lumped_masses.0.ixx_kgm2", "[0, 1e+10]"},
-      {"structure.beam.elements_per_half_wing", "0", "1", "structure.yaml",
-       "beam.elements_per_half_wing", "[1, 400]", {{"structure.modes.count", "1"}}},
+      {"structure.beam.elements_per_half_wing",
+       "0",
+       "1",
+       "structure.yaml",
+       "beam.elements_per_half_wing",
+       "[1, 400]",
+       {{"structure.modes.count", "1"}}},
       {"structure.modes.count", "0", "1", "structure.yaml", "modes.count", "[1, 1000]"},
       {"structure.modes.damping_ratio", "1", "0.999", "structure.yaml", "modes.damping_ratio",
        "[0, 1)"},
@@ -179,10 +192,10 @@ TEST(InputRanges, PropulsionActuatorsAndSensorsFiles) {
        "propellers.0.diameter_m", "(0, 20]"},
       {"actuators.elevator.natural_frequency_radps", "10000.001", "10000", "actuators.yaml",
        "elevator.natural_frequency_radps", "(0, 10000]"},
-      {"actuators.aileron.rate_limit_dps", "0", "0.001", "actuators.yaml",
-       "aileron.rate_limit_dps", "(0, 10000]"},
-      {"actuators.rudder.damping_ratio", "0.049", "0.05", "actuators.yaml",
-       "rudder.damping_ratio", "[0.05, 5]"},
+      {"actuators.aileron.rate_limit_dps", "0", "0.001", "actuators.yaml", "aileron.rate_limit_dps",
+       "(0, 10000]"},
+      {"actuators.rudder.damping_ratio", "0.049", "0.05", "actuators.yaml", "rudder.damping_ratio",
+       "[0.05, 5]"},
       {"sensors.pitch_rate.filter_natural_frequency_radps", "10000.001", "10000", "sensors.yaml",
        "pitch_rate.filter_natural_frequency_radps", "[0, 10000]"},
       {"sensors.veas.bias_mps", "-1000.001", "-1000", "sensors.yaml", "veas.bias_mps",
@@ -240,8 +253,7 @@ TEST(InputRanges, TurbulenceMap) {
       {"length_w_m", "0", "0.001", "scenario.yaml", "wind.turbulence.length_w_m", "(0, 10000]"},
       {"length_u_m", "10000.001", "10000", "scenario.yaml", "wind.turbulence.length_u_m",
        "(0, 10000]"},
-      {"sigma_v_mps", "100.001", "100", "scenario.yaml", "wind.turbulence.sigma_v_mps",
-       "[0, 100]"},
+      {"sigma_v_mps", "100.001", "100", "scenario.yaml", "wind.turbulence.sigma_v_mps", "[0, 100]"},
   };
   for (const auto& c : cases) check_turbulence(c, base);
 }
@@ -270,8 +282,8 @@ CliRun run_hale(const std::string& args) {
 CliRun short_run(const Overrides& overrides) {
   const auto out = hale::testing::scratch_root() / "hale_input_ranges_test";
   std::filesystem::remove_all(out);
-  std::string args = "sim --scenario " + source_path("data/scenarios/trim-hold.yaml") +
-                     " --out " + out.string() +
+  std::string args = "sim --scenario " + source_path("data/scenarios/trim-hold.yaml") + " --out " +
+                     out.string() +
                      " --set scenario.fcs=../hale/fcs.yaml --set scenario.timeline.end_s=0.1";
   for (const auto& o : overrides) args += " --set '" + o.path + "=" + o.value + "'";
   const CliRun r = run_hale(args);
@@ -287,17 +299,27 @@ TEST(InputRanges, FlightControlLawsAndScenarioFiles) {
       {"fcs.roll.k_p_s", "-0.001", "0", "fcs.yaml", "roll.k_p_s", "[0, 1000]"},
       {"fcs.transition.fade_time_constant_s", "100.001", "100", "fcs.yaml",
        "transition.fade_time_constant_s", "(0, 100]"},
-      {"fcs.speed.integrator_limit_deg", "90.001", "90", "fcs.yaml",
-       "speed.integrator_limit_deg", "(0, 90]"},
+      {"fcs.speed.integrator_limit_deg", "90.001", "90", "fcs.yaml", "speed.integrator_limit_deg",
+       "(0, 90]"},
       {"fcs.pitch.theta_cmd.rate_max_degps", "0", "0.001", "fcs.yaml",
        "pitch.theta_cmd.rate_max_degps", "(0, 100]"},
       {"fcs.surfaces.throttle.rate_max_per_s", "100.001", "100", "fcs.yaml",
        "surfaces.throttle.rate_max_per_s", "(0, 100]"},
       {"fcs.sample_rate_hz", "19", "20", "fcs.yaml", "sample_rate_hz", "[20, 10000]"},
-      {"scenario.sensors.seed", "-1", "0", "trim-hold.yaml", "sensors.seed", "[0, 2147483647]",
+      {"scenario.sensors.seed",
+       "-1",
+       "0",
+       "trim-hold.yaml",
+       "sensors.seed",
+       "[0, 2147483647]",
        {{"scenario.sensors", "{noise: false, seed: 1}"}}},
-      {"scenario.sensors.run_index", "-1", "0", "trim-hold.yaml", "sensors.run_index",
-       "[0, 2147483647]", {{"scenario.sensors", "{noise: false, run_index: 1}"}}},
+      {"scenario.sensors.run_index",
+       "-1",
+       "0",
+       "trim-hold.yaml",
+       "sensors.run_index",
+       "[0, 2147483647]",
+       {{"scenario.sensors", "{noise: false, run_index: 1}"}}},
       {"scenario.output.decimation", "100001", "100000", "trim-hold.yaml", "output.decimation",
        "[1, 100000]"},
       {"scenario.output.decimation", "0", "1", "trim-hold.yaml", "output.decimation",
@@ -311,8 +333,7 @@ TEST(InputRanges, FlightControlLawsAndScenarioFiles) {
     EXPECT_EQ(refused.exit_code, 2) << refused.output;
     EXPECT_NE(refused.output.find(c.file), std::string::npos) << refused.output;
     EXPECT_NE(refused.output.find("key '" + c.key + "'"), std::string::npos) << refused.output;
-    EXPECT_NE(refused.output.find("got '" + c.outside + "'"), std::string::npos)
-        << refused.output;
+    EXPECT_NE(refused.output.find("got '" + c.outside + "'"), std::string::npos) << refused.output;
     EXPECT_NE(refused.output.find(c.range), std::string::npos) << refused.output;
     // Accepted: the run is flown (0 done; 4 would be a run that ended early, not bad input).
     Overrides in = c.extra;

@@ -97,8 +97,8 @@ TEST_F(TableInput, AnAirfoilPolarRefusesAnExtraColumnAndAnAbsurdCoefficient) {
 TEST_F(TableInput, APropellerTableRefusesAnExtraColumn) {
   const std::string table = shipped("data/hale/propeller.csv");  // windmill values: propulsion.yaml
   EXPECT_NO_THROW((void)load_propeller_table(write(table), -0.113, -0.122));
-  const std::string extra = with_extra_column(
-      table, "advance_ratio,thrust_coefficient,power_coefficient", "efficiency");
+  const std::string extra =
+      with_extra_column(table, "advance_ratio,thrust_coefficient,power_coefficient", "efficiency");
   const std::string column =
       input_error_of([&] { (void)load_propeller_table(write(extra), -0.113, -0.122); });
   EXPECT_NE(column.find("efficiency"), std::string::npos) << column;
@@ -107,7 +107,8 @@ TEST_F(TableInput, APropellerTableRefusesAnExtraColumn) {
 TEST_F(TableInput, AWindSeriesRefusesAWindOf1e300) {
   const std::string ok = "time_s,wind_down_mps\n0,0\n1,-2\n2,0\n";
   EXPECT_NO_THROW((void)load_wind_series(write(ok)));
-  const std::string e = input_error_of([&] { (void)load_wind_series(write(replaced(ok, "1,-2", "1,1e300"))); });
+  const std::string e =
+      input_error_of([&] { (void)load_wind_series(write(replaced(ok, "1,-2", "1,1e300"))); });
   EXPECT_NE(e.find("wind_down_mps"), std::string::npos) << e;
   EXPECT_NE(e.find("[-100, 100]"), std::string::npos) << e;
 }

@@ -3,7 +3,6 @@
 // which are checked when the scenario loads them) passes it on; no replacement reaches any other
 // exception. The nominal values are read from the shipped scenario and aircraft files.
 #include <gtest/gtest.h>
-
 #include <yaml-cpp/yaml.h>
 
 #include <string>
@@ -106,13 +105,15 @@ TEST(CampaignMutation, EveryShippedValueReplacedByAWrongOneIsRefusedOrPassedOn) 
         ADD_FAILURE() << what << ": not an InputError but: " << e.what();
         continue;
       }
-      const bool must_refuse = is_number(value) && replacement != "-1e11" && !is_data_override(path);
+      const bool must_refuse =
+          is_number(value) && replacement != "-1e11" && !is_data_override(path);
       if (must_refuse) {
         EXPECT_FALSE(message.empty()) << what << " was accepted";
       }
       if (!message.empty()) {
         ++refused;
-        const std::string parent = path.substr(0, path.rfind('.') == std::string::npos ? path.size() : path.rfind('.'));
+        const std::string parent =
+            path.substr(0, path.rfind('.') == std::string::npos ? path.size() : path.rfind('.'));
         EXPECT_TRUE(message.find(path) != std::string::npos ||
                     message.find(parent) != std::string::npos)
             << what << ": the message names neither the key nor its entry: " << message;

@@ -337,9 +337,10 @@ TEST(Command, OnlyReproducesOneRunAndDryRunWritesTheSampledTable) {
   std::ifstream table(dry.out_dir + "/samples.csv");
   std::string header;
   std::getline(table, header);
-  EXPECT_EQ(header,
-            "run_index,scenario.initial.veas_mps,aircraft.uncertainty.cm_alpha_factor,"
-            "aircraft.uncertainty.cm_q_factor,scenario.wind.gust.gradient_m,scenario.wind.gust.sign");
+  EXPECT_EQ(
+      header,
+      "run_index,scenario.initial.veas_mps,aircraft.uncertainty.cm_alpha_factor,"
+      "aircraft.uncertainty.cm_q_factor,scenario.wind.gust.gradient_m,scenario.wind.gust.sign");
   std::string row;
   for (int i = 0; i <= 17; ++i) std::getline(table, row);
   const auto record = nlohmann::json::parse(line);

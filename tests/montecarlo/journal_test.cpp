@@ -61,7 +61,8 @@ TEST(Journal, SecondWriterOnTheSameFileIsRefused) {
 // A journal path that is a symbolic link (dangling: its target would be created elsewhere; on
 // resume, an existing target would be truncated) or a folder is refused; nothing is created.
 TEST(Journal, LinkOrFolderAtTheJournalPathIsRefused) {
-  const std::filesystem::path dir = std::filesystem::path(file_with("links.jsonl", "")).parent_path() / "links";
+  const std::filesystem::path dir =
+      std::filesystem::path(file_with("links.jsonl", "")).parent_path() / "links";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir / "folder.jsonl");
   std::filesystem::create_symlink(dir / "elsewhere.jsonl", dir / "records.jsonl");

@@ -38,7 +38,8 @@ TEST(StripAero, RigidUntwistedWingMatchesTheFiniteSpanLiftSlope) {
   const auto& polar = ac->polars[static_cast<std::size_t>(surf.polar)];
   const double a0 = polar.lift_slope_per_rad();
   const double alpha0 = polar.zero_lift_alpha_rad();
-  // Prandtl's lifting line with an efficiency factor: CL = a0 (alpha - alpha0) / (1 + a0 / (pi e AR)).
+  // Prandtl's lifting line with an efficiency factor: CL = a0 (alpha - alpha0) / (1 + a0 / (pi e
+  // AR)).
   const double kappa = surf.induced_factor;
   EXPECT_NEAR(kappa, 1.0 / (kPi * 0.95 * surf.aspect_ratio), 1e-12);
   std::vector<double> zeros(static_cast<std::size_t>(ac->n_modes), 0.0);
@@ -62,7 +63,8 @@ TEST(StripAero, RigidUntwistedWingMatchesTheFiniteSpanLiftSlope) {
     EXPECT_NEAR(cl / expected, 1.0, kLiftTolerance) << "alpha " << alpha_deg << " deg";
     // The induced drag of the tilted lift is CL^2 / (pi e AR) on top of the profile drag.
     const double profile = polar.at(alpha - kappa * cl).cd;
-    EXPECT_NEAR(cd - profile, cl * cl * kappa, 0.03 * cl * cl * kappa + 2e-5) << "alpha " << alpha_deg;
+    EXPECT_NEAR(cd - profile, cl * cl * kappa, 0.03 * cl * cl * kappa + 2e-5)
+        << "alpha " << alpha_deg;
     EXPECT_NEAR(loads.force_b.y(), 0.0, 1e-9 * qs) << "symmetric wing, no side force";
     EXPECT_NEAR(loads.moment_b.x(), 0.0, 1e-9 * qs) << "symmetric wing, no rolling moment";
   }
@@ -84,7 +86,8 @@ TEST(StripAero, GroundEffectRaisesTheLiftSlope) {
   models::compute_aero_loads(*ac, s, {}, work, near);
   s.cg_height_m = 500.0;
   models::compute_aero_loads(*ac, s, {}, work, far);
-  EXPECT_LT(near.force_b.z(), far.force_b.z()) << "more lift (more negative z force) near the ground";
+  EXPECT_LT(near.force_b.z(), far.force_b.z())
+      << "more lift (more negative z force) near the ground";
   EXPECT_NEAR(models::ground_effect_factor(1e9, 27.0), 1.0, 1e-12);
   const double x = 16.0 * 1.5 / 27.0;
   EXPECT_NEAR(models::ground_effect_factor(1.5, 27.0), x * x / (1 + x * x), 1e-15);

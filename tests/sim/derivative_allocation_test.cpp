@@ -5,8 +5,8 @@
 // (__libc_malloc, ...): Eigen's dynamic matrices come from malloc, not from operator new. On the
 // shipped aircraft (data/hale/aircraft.yaml), trimmed, the right-hand side is evaluated over many
 // states: free flight through a 1-cos gust and a wind time series, and on the launch trailer, from
-// the first call on; and the same with the unsteady aerodynamics. The same state evaluated again must give the same bits (no scratch value of
-// one call leaks into the next).
+// the first call on; and the same with the unsteady aerodynamics. The same state evaluated again
+// must give the same bits (no scratch value of one call leaks into the next).
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -35,14 +35,17 @@ TEST(GustPenetration, TailMeetsTheGustDistanceOverAirspeedAfterTheWing) {
     Eigen::VectorXd xk = x;
     xk.segment<3>(StateLayout::kPosition) += v_e * time;  // straight flight at trim
     d.derivative(time, xk, t.inputs, ctx, xdot);
-    if (onset_wing < 0.0 && ctx.wind_b[static_cast<std::size_t>(wing_strip)].norm() > 0.0) onset_wing = time;
-    if (onset_tail < 0.0 && ctx.wind_b[static_cast<std::size_t>(tail_strip)].norm() > 0.0) onset_tail = time;
+    if (onset_wing < 0.0 && ctx.wind_b[static_cast<std::size_t>(wing_strip)].norm() > 0.0)
+      onset_wing = time;
+    if (onset_tail < 0.0 && ctx.wind_b[static_cast<std::size_t>(tail_strip)].norm() > 0.0)
+      onset_tail = time;
   }
   ASSERT_GE(onset_wing, 0.0);
   ASSERT_GE(onset_tail, 0.0);
   const Eigen::Matrix3d c_eb = Dynamics::body_to_earth(x);
   const double distance = (c_eb * (ac.strips[static_cast<std::size_t>(wing_strip)].r_b -
-                                   ac.strips[static_cast<std::size_t>(tail_strip)].r_b)).x();
+                                   ac.strips[static_cast<std::size_t>(tail_strip)].r_b))
+                              .x();
   EXPECT_NEAR(onset_tail - onset_wing, distance / v_e.x(), 2.0 * dt);
 }
 

@@ -3,7 +3,6 @@
 // would report as an internal error). The documents are copied to a temporary folder and each
 // value is replaced in turn: a number by a word and by 1e300, a flag or word by a word.
 #include <gtest/gtest.h>
-
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>

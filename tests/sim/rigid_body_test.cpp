@@ -1,9 +1,8 @@
 // The rigid-body equations (Eq. 13) against conservation laws and an analytic trajectory: the
 // shipped aircraft with its aerodynamic surfaces and propellers removed is a free rigid body in
 // uniform gravity (gravity acts at the CG, so the rotation is torque-free).
-#include <gtest/gtest.h>
-
 #include <Eigen/Geometry>
+#include <gtest/gtest.h>
 
 #include "sim/cvode_integrator.hpp"
 #include "sim/dynamics.hpp"
@@ -37,12 +36,13 @@ Eigen::VectorXd integrate(const Dynamics& d, Eigen::VectorXd x, double t_end) {
   opt.relative_tolerance = 1e-13;
   opt.absolute_tolerance = 1e-13;
   opt.max_steps_per_call = 1000000;
-  CvodeIntegrator integ(d.layout().size(),
-                        [&](double t, const Eigen::Ref<const Eigen::VectorXd>& xs, Eigen::Ref<Eigen::VectorXd> xd) {
-                          d.derivative(t, xs, u, ctx, xd);
-                          return 0;
-                        },
-                        opt);
+  CvodeIntegrator integ(
+      d.layout().size(),
+      [&](double t, const Eigen::Ref<const Eigen::VectorXd>& xs, Eigen::Ref<Eigen::VectorXd> xd) {
+        d.derivative(t, xs, u, ctx, xd);
+        return 0;
+      },
+      opt);
   integ.reinitialise(0.0, x);
   double reached = 0.0;
   EXPECT_EQ(integ.advance(t_end, x, reached), "");

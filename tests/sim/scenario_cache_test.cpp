@@ -1,6 +1,8 @@
 // ScenarioCache: a cached variant must fly exactly like the scenario loaded from its files with
 // the same overrides (bit-identical histories), and the modes are built once for all variants
 // that change only light uncertainty factors or scenario values.
+#include "sim/scenario_cache.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,7 +10,6 @@
 #include <string>
 
 #include "common/error.hpp"
-#include "sim/scenario_cache.hpp"
 #include "sim/simulation.hpp"
 #include "test_aircraft.hpp"
 
@@ -28,8 +29,8 @@ TEST(ScenarioCache, CachedVariantFliesLikeTheScenarioLoadedFromFiles) {
   const std::string file = source_path("data/scenarios/takeoff.yaml");
   ScenarioCache cache(file);
   for (const Overrides& o : {with({}), with({{"aircraft.uncertainty.cm_q_factor", "1.15"},
-                                           {"aircraft.uncertainty.cm_alpha_factor", "0.85"},
-                                           {"scenario.initial.veas_mps", "10.5"}})}) {
+                                             {"aircraft.uncertainty.cm_alpha_factor", "0.85"},
+                                             {"scenario.initial.veas_mps", "10.5"}})}) {
     const SimulationResult cached = simulate(cache.load(o));
     const SimulationResult direct = simulate(load_scenario(file, o));
     ASSERT_EQ(cached.status, RunStatus::kOk) << cached.reason;

@@ -59,8 +59,9 @@ std::vector<std::string> unread_keys(const std::string& scenario) {
     for (const auto& r : keys.reads()) {
       const auto bar = r.find('|');
       std::error_code ec;
-      const std::string file = std::filesystem::weakly_canonical(
-          std::filesystem::absolute(r.substr(0, bar)), ec).string();
+      const std::string file =
+          std::filesystem::weakly_canonical(std::filesystem::absolute(r.substr(0, bar)), ec)
+              .string();
       if (file == path) reads.insert(r.substr(bar + 1));
     }
     std::vector<std::string> all;

@@ -29,7 +29,8 @@ TEST(Takeoff, NominalTakeoffMeetsTheScenarioRequirements) {
   EXPECT_GE(h(h.size() - 1), 5.0);
   EXPECT_LE(h(h.size() - 1), 9.0);
   const double release_altitude = 1.5;
-  EXPECT_GE(r.min_altitude_after_release_m, release_altitude - 0.5) << "no sink towards the ground after release";
+  EXPECT_GE(r.min_altitude_after_release_m, release_altitude - 0.5)
+      << "no sink towards the ground after release";
   const auto alpha = r.column("alpha_deg");
   const Scenario scenario = load_scenario(testing::source_path("data/scenarios/takeoff.yaml"));
   const auto& ac = *scenario.aircraft;

@@ -1,12 +1,13 @@
 // Trim of the shipped aircraft, and a free flight from trim with controls held: the equilibrium
 // must be a real one (residual) and the simulator must keep it (no drift of altitude or pitch).
+#include "sim/trim.hpp"
+
 #include <gtest/gtest.h>
 
 #include <numbers>
 
 #include "sim/scenario.hpp"
 #include "sim/simulation.hpp"
-#include "sim/trim.hpp"
 #include "test_aircraft.hpp"
 
 namespace hale::sim {

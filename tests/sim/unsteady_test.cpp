@@ -3,9 +3,8 @@
 // its first response to a step in angle of attack is Wagner's phi(0+) = 1/2 of the steady one and
 // to a gust Kuessner's psi(0) = 0, its apparent mass in plunge is the sum of pi rho b^2 over the
 // strips, the lags settle where the strip model says, and the closed-loop takeoff flies with it.
-#include <gtest/gtest.h>
-
 #include <Eigen/Eigenvalues>
+#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
@@ -24,8 +23,8 @@
 namespace hale::sim {
 namespace {
 
-constexpr double kSteadyRelTol = 1e-9;      // the "trim unchanged to 1e-9"
-constexpr double kWagnerInitial = 0.5;      // phi(0+) of thin-airfoil theory
+constexpr double kSteadyRelTol = 1e-9;        // the "trim unchanged to 1e-9"
+constexpr double kWagnerInitial = 0.5;        // phi(0+) of thin-airfoil theory
 constexpr double kInitialResponseTol = 0.03;  // lifting-line and polar curvature about phi(0+)
 
 double relative(double a, double b) { return std::abs(a - b) / std::max(1.0, std::abs(b)); }
@@ -70,7 +69,8 @@ TEST(UnsteadyAero, LayoutNamesAndScalesTheLagStates) {
   EXPECT_EQ(qs.layout().aero_lag_count(), 0);
   ASSERT_EQ(us.layout().aero_lag_count(), n_lags);
   EXPECT_EQ(us.layout().size(), qs.layout().size() + n_lags);
-  EXPECT_EQ(us.layout().aero_lags(), qs.layout().size()) << "the quasi-steady states keep their places";
+  EXPECT_EQ(us.layout().aero_lags(), qs.layout().size())
+      << "the quasi-steady states keep their places";
   const auto names = us.layout().names();
   const auto first = static_cast<std::size_t>(us.layout().aero_lags());
   EXPECT_EQ(names[first], "wing_strip01_wagner_lag_1_mps");
@@ -125,7 +125,8 @@ TEST(UnsteadyAero, SteadyLoadsEqualTheQuasiSteadyLoads) {
   const double force_scale = a.loads.force_b.norm();
   EXPECT_LT((b.loads.force_b - a.loads.force_b).norm() / force_scale, kSteadyRelTol);
   EXPECT_LT((b.loads.moment_b - a.loads.moment_b).norm() / (force_scale * 1.0), kSteadyRelTol);
-  EXPECT_LT((b.loads.modal_force - a.loads.modal_force).norm() / a.loads.modal_force.norm(), kSteadyRelTol);
+  EXPECT_LT((b.loads.modal_force - a.loads.modal_force).norm() / a.loads.modal_force.norm(),
+            kSteadyRelTol);
   EXPECT_LT(std::abs(b.loads.tail_downwash_rad - a.loads.tail_downwash_rad), kSteadyRelTol);
 }
 
@@ -175,7 +176,8 @@ TEST(UnsteadyAero, GustStepStartsWithNoLift) {
   const double steady = (settled.wing_force_b - before.wing_force_b).z();
   const double initial = (step.wing_force_b - before.wing_force_b).z();
   ASSERT_LT(steady, 0.0);
-  std::printf("[ measured ] wing lift after a gust step: %.4f of the steady change\n", initial / steady);
+  std::printf("[ measured ] wing lift after a gust step: %.4f of the steady change\n",
+              initial / steady);
   EXPECT_LT(std::abs(initial / steady), 0.02) << "only the drag and the airspeed move at first";
   EXPECT_NEAR(steady, (quasi_steady.wing_force_b - quasi_steady_before.wing_force_b).z(),
               kSteadyRelTol * before.wing_force_b.norm());
@@ -191,7 +193,8 @@ TEST(UnsteadyAero, ApparentMassInPlungeIsPiRhoBSquaredPerSpan) {
   double expected = 0.0;
   for (const auto& st : ac.strips) {
     const double b = 0.5 * st.chord_m;
-    expected += std::numbers::pi * b * b * (st.area_m2 / st.chord_m) * st.normal_b.z() * st.normal_b.z();
+    expected +=
+        std::numbers::pi * b * b * (st.area_m2 / st.chord_m) * st.normal_b.z() * st.normal_b.z();
   }
   EXPECT_NEAR(m(2, 2), expected, 1e-12 * expected);
   EXPECT_LT((m - m.transpose()).cwiseAbs().maxCoeff(), 1e-12 * m.cwiseAbs().maxCoeff());
@@ -232,13 +235,14 @@ TEST(UnsteadyAero, BadFlagAndDownwashOrderAreNamed) {
 TEST(UnsteadyAero, TakeoffFliesWithTheUnsteadyModel) {
   const auto path = testing::source_path("data/scenarios/takeoff.yaml");
   const SimulationResult a = simulate(load_scenario(path));
-  const SimulationResult b = simulate(load_scenario(path, {{"aircraft.aerodynamics.unsteady", "true"}}));
+  const SimulationResult b =
+      simulate(load_scenario(path, {{"aircraft.aerodynamics.unsteady", "true"}}));
   ASSERT_EQ(a.status, RunStatus::kOk) << a.reason;
   ASSERT_EQ(b.status, RunStatus::kOk) << b.reason;
   const auto ha = a.column("altitude_m");
   const auto hb = b.column("altitude_m");
-  std::printf("[ measured ] end altitude: quasi-steady %.4f m, unsteady %.4f m\n", ha(ha.size() - 1),
-              hb(hb.size() - 1));
+  std::printf("[ measured ] end altitude: quasi-steady %.4f m, unsteady %.4f m\n",
+              ha(ha.size() - 1), hb(hb.size() - 1));
   EXPECT_GE(hb(hb.size() - 1), 5.0);
   EXPECT_LE(hb(hb.size() - 1), 9.0);
   EXPECT_NEAR(hb(hb.size() - 1), ha(ha.size() - 1), 0.5);
