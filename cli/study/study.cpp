@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <optional>
 
 #include "cli/study/study_steps.hpp"
 #include "common/csv.hpp"
@@ -74,9 +75,33 @@ std::string fingerprint(const StudyConfig& c) {
 struct Step {
   const char* name;
   const char* title;
+  // Runs the step; its result (study_results.hpp) as step.json and study.json keep it.
   std::function<json(const StudyConfig&, const StepContext&)> run;
-  const char* required_ok;  // key that must be true in the result for later steps to make sense
+  // For a step that later ones cannot do without: why it failed, or none when it succeeded.
+  std::optional<std::string> (*failure)(const StudyResults&);
 };
+
+std::optional<std::string> nominal_failure(const StudyResults& r) {
+  if (r.nominal->ok) return std::nullopt;
+  return r.nominal->reason;
+}
+std::optional<std::string> linearize_failure(const StudyResults& r) {
+  if (r.linearize->ok) return std::nullopt;
+  return r.linearize->reason;
+}
+
+// Keeps a step's result read back from its step.json; one that is not such a result was changed
+// by hand or written by another version: bad input, named.
+void keep_saved(StudyResults& results, const std::string& step, const json& saved,
+                const std::string& record) {
+  try {
+    results.keep(step, saved.at("result"));
+  } catch (const json::exception& e) {
+    throw InputError(record, "result", "",
+                     std::string("the result of step ") + step + " written by hale study (" +
+                         e.what() + "); remove the folder or use another --out");
+  }
+}
 
 }  // namespace
 
@@ -100,24 +125,26 @@ int run_study(const StudyConfig& c, const StudyOptions& o, std::ostream& log) {
   write_text_file(marker, running.dump(2) + "\n");
 
   const Step steps[] = {
-      {"1-nominal", "nominal takeoff", step_nominal, "ok"},
-      {"2-linearize", "linearisation and the analysis interconnection", step_linearize, "ok"},
-      {"3-bounds", "IQC bound at the design margin and the sweep over b", step_bounds, nullptr},
-      {"4-horizons", "IQC bounds over horizons (envelope)", step_horizons, nullptr},
-      {"5-worst-case", "worst-case wind replayed in the nonlinear simulation", step_worst_case,
+      {kNominalStep, "nominal takeoff", step_nominal, nominal_failure},
+      {kLinearizeStep, "linearisation and the analysis interconnection", step_linearize,
+       linearize_failure},
+      {kBoundsStep, "IQC bound at the design margin and the sweep over b", step_bounds, nullptr},
+      {kHorizonsStep, "IQC bounds over horizons (envelope)", step_horizons, nullptr},
+      {kWorstCaseStep, "worst-case wind replayed in the nonlinear simulation", step_worst_case,
        nullptr},
-      {"6-montecarlo", "Monte-Carlo campaign", step_montecarlo, nullptr},
-      {"7-lower-bounds", "lower bounds: the worst-case search beside the bounds", step_lower_bounds,
+      {kMonteCarloStep, "Monte-Carlo campaign", step_montecarlo, nullptr},
+      {kLowerBoundsStep, "lower bounds: the worst-case search beside the bounds", step_lower_bounds,
        nullptr},
   };
   const std::string of = "/" + std::to_string(std::size(steps)) + "] ";
-  json done = json::object();
+  json done = json::object();  // the results as study.json keeps them
+  StudyResults results;        // the same, typed, for the later steps, the claims and the report
   StepContext x;
   x.study_dir = o.out_dir;
   x.threads = o.threads > 0 ? o.threads : c.threads;
   x.resume = o.resume;
   x.quiet = o.quiet;
-  x.done = &done;
+  x.done = &results;
   x.log = &log;
   int index = 0;
   std::string stopped;
@@ -130,6 +157,7 @@ int run_study(const StudyConfig& c, const StudyOptions& o, std::ostream& log) {
     if (o.resume && fs::exists(record)) {
       json saved = read_study_record(record);
       if (saved.value("fingerprint", "") == fp) {
+        keep_saved(results, s.name, saved, record);
         done[s.name] = saved["result"];
         log << "[" << index << of << s.title << ": done before, kept\n";
         continue;
@@ -147,12 +175,15 @@ int run_study(const StudyConfig& c, const StudyOptions& o, std::ostream& log) {
     }
     log << "[" << index << of << s.title << ": " << secs << " s\n";
     done[s.name] = result;
+    // Kept as --resume will read it back from step.json.
+    results.keep(s.name, result);
     write_text_file(record, json{{"fingerprint", fp}, {"result", result}}.dump(2) + "\n");
-    if (s.required_ok != nullptr && !result.value(s.required_ok, false)) {
-      stopped =
-          std::string(s.name) + " failed: " + result.value("reason", std::string("(no reason)"));
-      log << "study stopped: " << stopped << "\n";
-      break;
+    if (s.failure != nullptr) {
+      if (const std::optional<std::string> failure = s.failure(results)) {
+        stopped = std::string(s.name) + " failed: " + *failure;
+        log << "study stopped: " << stopped << "\n";
+        break;
+      }
     }
   }
 
@@ -169,7 +200,7 @@ int run_study(const StudyConfig& c, const StudyOptions& o, std::ostream& log) {
         << o.out_dir << " (continue with --resume)\n";
     return kExitInterrupted;
   }
-  const json claims = check_claims(c, done, o.out_dir);
+  const json claims = check_claims(c, results, o.out_dir);
   bool all = stopped.empty();
   for (const json& cl : claims) all = all && cl["holds"].get<bool>();
   write_text_file(o.out_dir + "/claims.json", claims.dump(2) + "\n");
@@ -196,7 +227,7 @@ int run_study(const StudyConfig& c, const StudyOptions& o, std::ostream& log) {
       all = false;
     }
   }
-  write_report(c, done, claims, o.out_dir);
+  write_report(c, results, claims, o.out_dir);
   m["claims_hold"] = all;
   m["figures"] = figures_note;
   write_text_file(marker, m.dump(2) + "\n");

@@ -31,6 +31,10 @@ std::string num(double v, int digits = 4) {
   return s.str();
 }
 
+std::string num(const std::optional<double>& v, int digits = 4) {
+  return v ? num(*v, digits) : std::string("-");
+}
+
 std::string num(const json& v, int digits = 4) {
   if (v.is_null()) return "-";
   if (v.is_number()) return num(v.get<double>(), digits);
@@ -38,16 +42,13 @@ std::string num(const json& v, int digits = 4) {
   return v.dump();
 }
 
-bool step_ok(const json& done, const char* step) { return done.contains(step); }
-
 // The intervals of the cover's grid where neighbouring bounds still differ by more than the
 // tolerance, for the report.
-std::string unresolved_text(const json& cover) {
+std::string unresolved_text(const TrajectoryCover& cover) {
   std::string out;
-  for (const json& u : cover.value("unresolved_intervals", json::array()))
-    out += (out.empty() ? ": " : "; ") + num(100.0 * u["difference"].get<double>(), 3) +
-           " % between " + num(u["from"], 5) + " and " + num(u["to"], 5) +
-           ", as narrow as the grid may split";
+  for (const UnresolvedInterval& u : cover.unresolved_intervals)
+    out += (out.empty() ? ": " : "; ") + num(100.0 * u.difference, 3) + " % between " +
+           num(u.from, 5) + " and " + num(u.to, 5) + ", as narrow as the grid may split";
   return out.empty() ? " within the grid's limit of points" : out;
 }
 
@@ -63,14 +64,13 @@ std::string cell(const std::string& text) {
 
 // The envelope of Fig. 9b: zero at release, the bound of horizon T at release + T, linear in
 // between (as the paper draws it), held after the last horizon.
-double envelope_at(const json& horizons, double t) {
-  const double t0 = horizons["release_s"];
-  double t_prev = t0;
+double envelope_at(double release_s, const std::vector<BoundRecord>& records, double t) {
+  double t_prev = release_s;
   double b_prev = 0.0;
-  for (const json& r : horizons["records"]) {
-    if (!r["feasible"].get<bool>()) return std::numeric_limits<double>::infinity();
-    const double tk = r["final_time_s"];
-    const double bk = r["bound_m"];
+  for (const BoundRecord& r : records) {
+    if (!r.feasible) return std::numeric_limits<double>::infinity();
+    const double tk = r.final_time_s;
+    const double bk = r.bound_m.value_or(std::nan(""));
     if (t <= tk) return b_prev + (bk - b_prev) * (t - t_prev) / (tk - t_prev);
     t_prev = tk;
     b_prev = bk;
@@ -91,29 +91,28 @@ double interpolate(const Eigen::VectorXd& x, const Eigen::VectorXd& y, double xi
 // against the covering envelope at T. Where a lower bound exceeds its upper bound, the detail says
 // whether the linear analysis model itself reaches it (its own worst case) or only the nonlinear
 // aircraft does.
-json lower_bounds_claim(const json& done) {
+json lower_bounds_claim(const StudyResults& done) {
   const std::string s =
       "every nonlinear lower bound (a trajectory found by the worst-case search) is at most the "
       "IQC bound that covers the same set";
-  if (!step_ok(done, "7-lower-bounds") || !done["7-lower-bounds"].contains("rows"))
+  if (!done.lower_bounds || !done.lower_bounds->enabled)
     return claim("lower_below_upper", s, false, "not checked: no worst-case search");
-  const json& lb = done["7-lower-bounds"];
+  const LowerBoundsResult& lb = *done.lower_bounds;
   bool holds = true;
   std::string detail;
   std::string beyond;
-  for (const json& r : lb["rows"]) {
-    const double b = r["b"];
-    if (r["upper_m"].is_null() || r["nonlinear_lower_m"].is_null()) continue;
-    const double up = r["upper_m"], nl = r["nonlinear_lower_m"], lin = r["linear_lower_m"];
+  for (const SandwichRow& r : lb.rows) {
+    const double b = r.b;
+    if (!r.upper_m || !r.nonlinear_lower_m) continue;
+    const double up = *r.upper_m, nl = *r.nonlinear_lower_m, lin = r.linear_lower_m;
     detail += (detail.empty() ? "" : "; ") + std::string("b = ") + num(b) + ": " + num(nl, 5) +
               " <= " + num(up, 5) + " m";
     if (nl > up || lin > up * (1.0 + 1e-6)) {
       holds = false;
       beyond +=
           " At b = " + num(b) + " the search found |dh(T)| = " + num(nl, 5) + " m (" +
-          r["nonlinear_status"].get<std::string>() + ", " + r["nonlinear_kind"].get<std::string>() +
-          ", " + r["nonlinear_delta"].get<std::string>() + "), " + num(100.0 * (nl - up) / up, 3) +
-          " % beyond the IQC bound " + num(up, 5) +
+          r.nonlinear_status + ", " + r.nonlinear_kind + ", " + r.nonlinear_delta + "), " +
+          num(100.0 * (nl - up) / up, 3) + " % beyond the IQC bound " + num(up, 5) +
           " m; the analysis model's own worst case over the Delta family is " + num(lin, 5) +
           " m, so " +
           (lin > up
@@ -126,12 +125,11 @@ json lower_bounds_claim(const json& done) {
           ".";
     }
   }
-  for (const auto& [name, v] : lb.value("varied", json::object()).items()) {
-    if (v["covered_envelope_at_end_m"].is_null() || !v.value("covered", false)) continue;
-    const double up = v["covered_envelope_at_end_m"], nl = v["lower_m"];
+  for (const auto& [name, v] : lb.varied) {
+    if (!v.covered_envelope_at_end_m || !v.covered) continue;
+    const double up = *v.covered_envelope_at_end_m, nl = v.lower_m;
     std::string varied;
-    for (const json& q : v["parameters"])
-      varied += (varied.empty() ? "" : ", ") + q["key"].get<std::string>();
+    for (const ParameterWorst& q : v.parameters) varied += (varied.empty() ? "" : ", ") + q.key;
     detail += "; with " + varied + " varied: " + num(nl, 5) + " <= " + num(up, 5) +
               " m (the covering envelope at T)";
     if (nl > up) {
@@ -146,12 +144,10 @@ json lower_bounds_claim(const json& done) {
 
 }  // namespace
 
-json check_claims(const StudyConfig& c, const json& done, const std::string& study_dir) {
+json check_claims(const StudyConfig& c, const StudyResults& done, const std::string& study_dir) {
   json claims = json::array();
-  const bool have_mc = step_ok(done, "6-montecarlo") && done["6-montecarlo"]["ok"].get<bool>();
-  const json design =
-      step_ok(done, "3-bounds") ? done["3-bounds"].value("design_covered", json()) : json();
-  const bool have_bound = design.is_object() && design["feasible"].get<bool>();
+  const bool have_mc = done.montecarlo && done.montecarlo->ok && done.montecarlo->summary;
+  const bool have_bound = done.bounds && done.bounds->design_covered.feasible;
 
   // 1. Every Monte-Carlo |dh(t_end)| is at most the covered bound at the design margin.
   {
@@ -161,12 +157,10 @@ json check_claims(const StudyConfig& c, const json& done, const std::string& stu
       claims.push_back(
           claim("mc_within_bound", s, false, "not checked: the campaign or the bound is missing"));
     } else {
-      const json& sum = done["6-montecarlo"]["summary"];
-      const json& end = sum["deviation"]["end"];
-      const double worst =
-          std::max(std::abs(end["min"].get<double>()), std::abs(end["max"].get<double>()));
-      const double bound = design["bound_m"];
-      const long failed = sum["runs"].get<long>() - sum["ok"].get<long>();
+      const CampaignSummary& sum = *done.montecarlo->summary;
+      const double worst = std::max(std::abs(sum.end_min), std::abs(sum.end_max));
+      const double bound = done.bounds->design_covered.bound_m.value_or(std::nan(""));
+      const long failed = sum.runs - sum.ok;
       const bool holds = worst <= bound && failed == 0;
       claims.push_back(claim("mc_within_bound", s, holds,
                              "largest |dh(t_end)| " + num(worst) + " m against " + num(bound) +
@@ -178,24 +172,21 @@ json check_claims(const StudyConfig& c, const json& done, const std::string& stu
   {
     const std::string s =
         "every Monte-Carlo dh(t) lies inside the envelope of the bounds over horizons";
-    const json hz = step_ok(done, "4-horizons") ? done["4-horizons"] : json();
-    const json cover = hz.is_object() ? hz.value("cover", json()) : json();
-    const bool covered = cover.is_object() && cover.value("dispersed", false);
-    if (!have_mc || !hz.is_object()) {
+    const std::optional<HorizonsResult>& hz = done.horizons;
+    const TrajectoryCover* cover = hz && hz->cover ? &*hz->cover : nullptr;
+    const bool covered = cover != nullptr && cover->dispersed;
+    if (!have_mc || !hz) {
       claims.push_back(claim("mc_within_envelope", s, false,
                              "not checked: the campaign or the horizons are missing"));
-    } else if (covered && !cover["ok"].get<bool>()) {
-      claims.push_back(claim(
-          "mc_within_envelope", s, false,
-          "not checked: the trajectory cover failed (" + cover["reason"].get<std::string>() + ")"));
+    } else if (covered && !cover->ok) {
+      claims.push_back(claim("mc_within_envelope", s, false,
+                             "not checked: the trajectory cover failed (" + cover->reason + ")"));
     } else {
       const CsvTable env = read_csv(study_dir + "/6-montecarlo/envelope.csv");
       const Eigen::VectorXd t = env.col("time_s", "envelope.csv");
       const Eigen::VectorXd lo = env.col("dev_altitude_m_min", "envelope.csv");
       const Eigen::VectorXd hi = env.col("dev_altitude_m_max", "envelope.csv");
-      const double release = hz["release_s"];
-      const json cover_hz =
-          covered ? json{{"release_s", release}, {"records", cover["records"]}} : json();
+      const double release = hz->release_s;
       Eigen::VectorXd term_t, term;
       if (covered) {
         const CsvTable tt = read_csv(study_dir + "/4-horizons/trajectory_term.csv");
@@ -203,8 +194,8 @@ json check_claims(const StudyConfig& c, const json& done, const std::string& stu
         term = tt.col("max_abs_dev_altitude_m", "trajectory_term.csv");
       }
       const auto envelope = [&](double time) {
-        if (!covered) return envelope_at(hz, time);
-        return envelope_at(cover_hz, time) + interpolate(term_t, term, time);
+        if (!covered) return envelope_at(release, hz->records, time);
+        return envelope_at(release, cover->records, time) + interpolate(term_t, term, time);
       };
       double worst_ratio = 0.0, worst_t = release, worst_dev = 0.0;
       double nominal_ratio = 0.0, nominal_t = release;  // the nominal envelope alone
@@ -219,7 +210,7 @@ json check_claims(const StudyConfig& c, const json& done, const std::string& stu
           worst_t = t(i);
           worst_dev = dev;
         }
-        const double en = envelope_at(hz, t(i));
+        const double en = envelope_at(release, hz->records, t(i));
         const double rn = en > 0.0 ? dev / en : (dev > 0.0 ? INFINITY : 0.0);
         if (rn > nominal_ratio) {
           nominal_ratio = rn;
@@ -231,10 +222,9 @@ json check_claims(const StudyConfig& c, const json& done, const std::string& stu
                            " at t = " + num(worst_t) + " s (|dh| " + num(worst_dev) +
                            " m, envelope " + num(envelope(worst_t)) + " m)";
       if (covered) {
-        detail += "; the envelope covers " + cover["key"].get<std::string>() + " in [" +
-                  num(cover["low"]) + ", " + num(cover["high"]) +
-                  "]; the nominal envelope alone: largest ratio " + num(nominal_ratio) +
-                  " at t = " + num(nominal_t) + " s";
+        detail += "; the envelope covers " + cover->key + " in [" + num(cover->low) + ", " +
+                  num(cover->high) + "]; the nominal envelope alone: largest ratio " +
+                  num(nominal_ratio) + " at t = " + num(nominal_t) + " s";
       }
       claims.push_back(claim("mc_within_envelope", s, holds, detail));
     }
@@ -244,12 +234,12 @@ json check_claims(const StudyConfig& c, const json& done, const std::string& stu
     const std::string s =
         "the worst-case wind replayed in the nonlinear simulation gives |dh(T)| within " +
         num(100.0 * c.replay_tolerance) + " % of the linear bound at b = " + num(c.replay_bound);
-    if (!step_ok(done, "5-worst-case") || !done["5-worst-case"]["feasible"].get<bool>()) {
+    if (!done.worst_case || !done.worst_case->feasible) {
       claims.push_back(claim("replay_close_to_bound", s, false, "not checked: no worst-case wind"));
     } else {
-      const json& w = done["5-worst-case"];
-      const double dev = w["down"]["deviation_m"];
-      const double bound = w["bound_m"];
+      const WorstCaseResult& w = *done.worst_case;
+      const double dev = w.down.deviation_m;
+      const double bound = w.bound_m.value_or(std::nan(""));
       const double rel = std::abs(std::abs(dev) - bound) / bound;
       claims.push_back(claim("replay_close_to_bound", s, rel <= c.replay_tolerance,
                              "replayed dh(T) " + num(dev) + " m against " + num(bound) + " m (" +
@@ -259,7 +249,7 @@ json check_claims(const StudyConfig& c, const json& done, const std::string& stu
   // 4. The bound is non-decreasing in b.
   {
     const std::string s = "the bound is non-decreasing in b";
-    if (!step_ok(done, "3-bounds")) {
+    if (!done.bounds) {
       claims.push_back(claim("bound_monotone_in_b", s, false, "not checked: no sweep"));
     } else {
       bool holds = true;
@@ -267,20 +257,20 @@ json check_claims(const StudyConfig& c, const json& done, const std::string& stu
           "non-decreasing over every feasible b computed (the sweep and the design b)";
       double prev = -1.0;
       double prev_b = 0.0;
-      json points = done["3-bounds"]["sweep"];
-      points.push_back(done["3-bounds"]["design"]);
+      std::vector<BoundRecord> points = done.bounds->sweep;
+      points.push_back(done.bounds->design);
       std::stable_sort(points.begin(), points.end(),
-                       [](const json& a, const json& b) { return a["b"] < b["b"]; });
-      for (const json& r : points) {
-        if (!r["feasible"].get<bool>()) continue;
-        const double v = r["bound_m"];
+                       [](const BoundRecord& a, const BoundRecord& b) { return a.b < b.b; });
+      for (const BoundRecord& r : points) {
+        if (!r.feasible) continue;
+        const double v = r.bound_m.value_or(std::nan(""));
         if (prev >= 0.0 && v < prev * (1.0 - kMonotoneTolerance)) {
           holds = false;
-          detail = "bound " + num(v, 6) + " m at b = " + num(r["b"]) + " below " + num(prev, 6) +
+          detail = "bound " + num(v, 6) + " m at b = " + num(r.b) + " below " + num(prev, 6) +
                    " m at b = " + num(prev_b);
         }
         prev = std::max(prev, v);
-        prev_b = r["b"];
+        prev_b = r.b;
       }
       claims.push_back(claim("bound_monotone_in_b", s, holds, detail));
     }
@@ -290,7 +280,7 @@ json check_claims(const StudyConfig& c, const json& done, const std::string& stu
   return claims;
 }
 
-void write_report(const StudyConfig& c, const json& done, const json& claims,
+void write_report(const StudyConfig& c, const StudyResults& done, const json& claims,
                   const std::string& study_dir) {
   std::ostringstream r;
   const json& p = c.paper;
@@ -311,96 +301,99 @@ void write_report(const StudyConfig& c, const json& done, const json& claims,
 
   r << "## Results beside the reference paper\n\n| quantity | paper | this study "
        "|\n|---|---|---|\n";
-  const json nominal = done.value("1-nominal", json::object());
-  const json bounds = done.value("3-bounds", json::object());
-  const json worst = done.value("5-worst-case", json::object());
-  const json mc = done.value("6-montecarlo", json::object());
+  const std::optional<NominalResult>& nominal = done.nominal;
+  const std::optional<BoundsResult>& bounds = done.bounds;
+  const std::optional<WorstCaseResult>& worst = done.worst_case;
+  const std::optional<MonteCarloResult>& mc = done.montecarlo;
+  const CampaignSummary* summary = mc && mc->summary ? &*mc->summary : nullptr;
   r << "| nominal altitude at the end [m] | about 7 | "
-    << num(nominal.value("final_altitude_m", json())) << " |\n";
+    << (nominal ? num(nominal->final_altitude_m) : std::string("-")) << " |\n";
   r << "| design bound b | " << paper("design_bound") << " | " << num(c.design_bound) << " ("
     << num(disk_gain_margin_db(c.design_bound), 3) << " dB, "
     << num(disk_phase_margin_deg(c.design_bound), 3) << " deg) |\n";
-  if (bounds.contains("design")) {
+  if (bounds) {
     r << "| bound at the design b, the paper's set (wind and disk) [m] | "
-      << paper("design_bound_m") << " | " << num(bounds["design"]["bound_m"]) << " |\n";
-  }
-  if (bounds.contains("design_covered")) {
-    const json& cov = bounds["design_covered"];
-    const json& disk = bounds["design"];
+      << paper("design_bound_m") << " | " << num(bounds->design.bound_m) << " |\n";
+    const BoundRecord& cov = bounds->design_covered;
+    const BoundRecord& disk = bounds->design;
     std::string diff;
-    if (cov["feasible"].get<bool>() && disk["feasible"].get<bool>())
+    if (cov.feasible && disk.feasible)
       diff = " (" +
-             num(100.0 * (cov["bound_m"].get<double>() / disk["bound_m"].get<double>() - 1.0), 3) +
+             num(100.0 * (cov.bound_m.value_or(std::nan("")) / disk.bound_m.value_or(std::nan("")) -
+                          1.0),
+                 3) +
              " % above)";
     r << "| bound at the design b, covered (wind, disk and the derivative factors) [m] | - | "
-      << num(cov["bound_m"]) << diff << " |\n";
+      << num(cov.bound_m) << diff << " |\n";
+    const PaperWindScaling& pw = bounds->paper_wind_scaling;
+    r << "| bound with the paper's wind scaling (norm " << num(pw.norm) << ") [m] | "
+      << paper("design_bound_m") << " | " << num(pw.bound_m) << " (covered "
+      << num(pw.covered_bound_m) << ") |\n";
   }
-  if (bounds.contains("paper_wind_scaling")) {
-    const json& pw = bounds["paper_wind_scaling"];
-    r << "| bound with the paper's wind scaling (norm " << num(pw["norm"]) << ") [m] | "
-      << paper("design_bound_m") << " | " << num(pw["bound_m"]) << " (covered "
-      << num(pw["covered_bound_m"]) << ") |\n";
-  }
-  const bool edge_found = !bounds.value("first_infeasible_b", json()).is_null();
+  const bool edge_found = bounds && bounds->first_infeasible_b;
   r << "| largest feasible b | " << paper("largest_feasible_bound") << " | "
-    << (edge_found || !bounds.contains("largest_feasible_b") ? "" : "at least ")
-    << num(bounds.value("largest_feasible_b", json()))
-    << (bounds.contains("largest_feasible_gain_margin_db")
-            ? " (" + num(bounds["largest_feasible_gain_margin_db"], 3) + " dB, " +
-                  num(bounds["largest_feasible_phase_margin_deg"], 3) + " deg)"
+    << (edge_found || !bounds ? "" : "at least ")
+    << num(bounds ? bounds->largest_feasible_b : std::nullopt)
+    << (bounds && bounds->largest_feasible_gain_margin_db
+            ? " (" + num(bounds->largest_feasible_gain_margin_db, 3) + " dB, " +
+                  num(bounds->largest_feasible_phase_margin_deg, 3) + " deg)"
             : std::string())
     << " |\n";
   r << "| first b whose bound reaches the ground | " << paper("impact_bound") << " ("
     << (p.contains("impact_margins") ? num(p["impact_margins"]) : "-") << ") | "
-    << (bounds.value("impact_b", json()).is_null() && bounds.contains("sweep")
-            ? "none up to b = " + num(bounds["sweep"].back()["b"])
-            : num(bounds.value("impact_b", json())))
-    << (bounds.contains("impact_gain_margin_db")
-            ? " (" + num(bounds["impact_gain_margin_db"], 3) + " dB, " +
-                  num(bounds["impact_phase_margin_deg"], 3) + " deg" +
-                  (bounds.value("impact_by_infeasibility", false) ? "; no feasible bound beyond it"
-                                                                  : "") +
-                  ")"
+    << (bounds && !bounds->impact_b ? "none up to b = " + num(bounds->sweep.back().b)
+                                    : num(bounds ? bounds->impact_b : std::nullopt))
+    << (bounds && bounds->impact_gain_margin_db
+            ? " (" + num(bounds->impact_gain_margin_db, 3) + " dB, " +
+                  num(bounds->impact_phase_margin_deg, 3) + " deg" +
+                  (bounds->impact_by_infeasibility ? "; no feasible bound beyond it" : "") + ")"
             : std::string())
     << " |\n";
   r << "| clearance at the end (altitude - ground clearance) [m] | - | "
-    << num(bounds.value("clearance_m", json())) << " |\n";
-  if (worst.contains("bound_m")) {
+    << (bounds ? num(bounds->clearance_m) : std::string("-")) << " |\n";
+  if (worst) {
     r << "| bound at b = " << num(c.replay_bound) << " [m] | " << paper("small_bound_m") << " | "
-      << num(worst["bound_m"]) << " |\n";
-    if (worst.contains("down")) {
+      << num(worst->bound_m) << " |\n";
+    if (worst->feasible) {  // the replays
       r << "| worst-case wind replayed, dh(T) [m] | "
         << (p.contains("replay_deviation_m") ? "-" + num(p["replay_deviation_m"]) : "-") << " | "
-        << num(worst["down"]["deviation_m"]) << " (opposite sign: "
-        << num(worst["replays"][0]["deviation_m"].get<double>() ==
-                       worst["down"]["deviation_m"].get<double>()
-                   ? worst["replays"][1]["deviation_m"]
-                   : worst["replays"][0]["deviation_m"])
+        << num(worst->down.deviation_m) << " (opposite sign: "
+        << num(worst->replays[0].deviation_m == worst->down.deviation_m
+                   ? worst->replays[1].deviation_m
+                   : worst->replays[0].deviation_m)
         << ") |\n";
     }
   }
-  if (mc.contains("summary")) {
-    const json& end = mc["summary"]["deviation"]["end"];
-    r << "| Monte-Carlo runs (ok) | 1000 | " << mc["summary"]["runs"] << " (" << mc["summary"]["ok"]
-      << ") |\n";
-    r << "| Monte-Carlo dh(t_end) min / median / max [m] | - | " << num(end["min"]) << " / "
-      << num(end["quantiles"]["0.5"]) << " / " << num(end["max"]) << " |\n";
+  if (summary != nullptr) {
+    r << "| Monte-Carlo runs (ok) | 1000 | " << summary->runs << " (" << summary->ok << ") |\n";
+    r << "| Monte-Carlo dh(t_end) min / median / max [m] | - | " << num(summary->end_min) << " / "
+      << num(summary->end_median) << " / " << num(summary->end_max) << " |\n";
   }
   r << "| runtime: one bound | " << paper("bound_runtime") << " | "
-    << (bounds.contains("design") ? num(bounds["design"]["seconds"], 3) + " s" : "-") << " |\n";
+    << (bounds ? num(bounds->design.seconds, 3) + " s" : "-") << " |\n";
   r << "| runtime: sweep over b | " << paper("sweep_runtime") << " | "
-    << (bounds.contains("seconds") ? num(bounds["seconds"], 3) + " s" : "-") << " |\n";
+    << (bounds ? num(bounds->seconds, 3) + " s" : "-") << " |\n";
   r << "| runtime: Monte-Carlo | " << paper("monte_carlo_runtime") << " | "
-    << (mc.contains("seconds") ? num(mc["seconds"], 3) + " s" : "-") << " |\n";
+    << (mc ? num(mc->seconds, 3) + " s" : "-") << " |\n";
+  const std::pair<const char*, const char*> steps[] = {
+      {kNominalStep, "timeseries.csv, summary.json"},
+      {kLinearizeStep, "plant.mat, analysis.mat, problem.yaml, summary.json"},
+      {kBoundsStep, "sweep.csv, step.json"},
+      {kHorizonsStep,
+       "horizons.csv, horizons_cover.csv, trajectory_term.csv, trajectory_<value>/, step.json"},
+      {kWorstCaseStep, "wind_plus.csv, wind_minus.csv, replay_plus/, replay_minus/"},
+      {kMonteCarloStep, "records.csv, records.jsonl, cdf.csv, envelope.csv, summary.json"},
+      {kLowerBoundsStep,
+       "lower_bounds.csv, worst-design/, worst-covered_dispersion/, worst-all_parameters/"}};
   double total = 0.0;
-  for (const auto& [k, v] : done.items()) total += v.value("seconds", 0.0);
+  for (const auto& [name, outputs] : steps) total += done.seconds(name).value_or(0.0);
   r << "| runtime: whole chain | " << paper("chain_runtime") << " | " << num(total, 3)
     << " s |\n\n";
 
-  if (bounds.contains("design_covered")) {
+  if (bounds) {
     std::string factors;
-    for (const json& k : bounds["covered_parameters"])
-      factors += (factors.empty() ? "" : ", ") + std::string("`") + k.get<std::string>() + "`";
+    for (const std::string& k : bounds->covered_parameters)
+      factors += (factors.empty() ? "" : ", ") + std::string("`") + k + "`";
     r << "What each bound covers: the paper's bound, every wind of L2 norm up to the campaign's "
          "most energetic gust "
          "and every LTI disk perturbation Delta at the elevator with ||Delta|| <= b, about the "
@@ -425,82 +418,70 @@ void write_report(const StudyConfig& c, const json& done, const json& claims,
   }
 
   r << "\n## Steps\n\n| step | seconds | outputs |\n|---|---|---|\n";
-  const std::pair<const char*, const char*> steps[] = {
-      {"1-nominal", "timeseries.csv, summary.json"},
-      {"2-linearize", "plant.mat, analysis.mat, problem.yaml, summary.json"},
-      {"3-bounds", "sweep.csv, step.json"},
-      {"4-horizons",
-       "horizons.csv, horizons_cover.csv, trajectory_term.csv, trajectory_<value>/, step.json"},
-      {"5-worst-case", "wind_plus.csv, wind_minus.csv, replay_plus/, replay_minus/"},
-      {"6-montecarlo", "records.csv, records.jsonl, cdf.csv, envelope.csv, summary.json"},
-      {"7-lower-bounds",
-       "lower_bounds.csv, worst-design/, worst-covered_dispersion/, worst-all_parameters/"}};
   for (const auto& [name, outputs] : steps) {
-    r << "| " << name << " | "
-      << (done.contains(name) ? num(done[name].value("seconds", 0.0), 3) : "not run") << " | "
-      << outputs << " |\n";
+    const std::optional<double> seconds = done.seconds(name);
+    r << "| " << name << " | " << (seconds ? num(*seconds, 3) : "not run") << " | " << outputs
+      << " |\n";
   }
 
-  if (done.contains("4-horizons")) {
-    const std::string set = done["4-horizons"].value("set", "disk");
+  if (done.horizons) {
+    const HorizonsResult& hz = *done.horizons;
+    const std::string& set = hz.set;
     const std::string set_text =
         set == "covered" ? "the covered set: the disk and the dispersed derivative factors"
                          : "the disk alone, the paper's set";
-    r << "\n## Bounds over horizons (b = " << num(done["4-horizons"]["b"]) << ", " << set_text
+    r << "\n## Bounds over horizons (b = " << num(hz.b) << ", " << set_text
       << ")\n\n| T after release [s] | bound [m] |\n|---|---|\n";
-    for (const json& h : done["4-horizons"]["records"])
-      r << "| " << num(h["horizon_s"]) << " | " << num(h["bound_m"]) << " |\n";
-    const json cover = done["4-horizons"].value("cover", json());
-    if (cover.is_object() && cover.value("dispersed", false) && cover.value("ok", false)) {
-      const std::string key = cover["key"];
+    for (const BoundRecord& h : hz.records)
+      r << "| " << num(h.horizon_s) << " | " << num(h.bound_m) << " |\n";
+    if (hz.cover && hz.cover->dispersed && hz.cover->ok) {
+      const TrajectoryCover& cover = *hz.cover;
+      const std::string& key = cover.key;
       std::string grid;
-      for (const json& v : cover["grid"]) grid += (grid.empty() ? "" : ", ") + num(v, 5);
-      r << "\nThe envelope covering the campaign's `" << key << "` in [" << num(cover["low"])
-        << ", " << num(cover["high"])
-        << "]: the largest bound (" << (set == "covered" ? "the covered set" : "the paper's set")
-        << ") about the trajectories of the grid " << key
-        << " = " << grid
+      for (const double v : cover.grid) grid += (grid.empty() ? "" : ", ") + num(v, 5);
+      r << "\nThe envelope covering the campaign's `" << key << "` in [" << num(cover.low) << ", "
+        << num(cover.high) << "]: the largest bound ("
+        << (set == "covered" ? "the covered set" : "the paper's set")
+        << ") about the trajectories of the grid " << key << " = " << grid
         << ", plus the largest nonlinear trajectory difference over that range and the corners of "
            "the derivative "
            "factors' box ("
-        << num(cover["term"]["max_m"]) << " m at most, "
-        << num(cover["term"]["max_nominal_factors_m"])
+        << num(cover.term.max_m) << " m at most, " << num(cover.term.max_nominal_factors_m)
         << " m with the nominal factors; `4-horizons/trajectory_term.csv`). The grid was refined "
            "until the bounds "
            "about neighbouring trajectories differ by less than "
-        << num(100.0 * cover["tolerance"].get<double>(), 3)
-        << " % at every horizon; the largest difference is "
-        << num(100.0 * cover["largest_neighbour_difference"].get<double>(), 3) << " %"
-        << (cover["tolerance_met"].get<bool>()
-                ? ""
-                : " (**the tolerance was not met**" + unresolved_text(cover) + ")")
+        << num(100.0 * cover.tolerance, 3) << " % at every horizon; the largest difference is "
+        << num(100.0 * cover.largest_neighbour_difference, 3) << " %"
+        << (cover.tolerance_met ? ""
+                                : " (**the tolerance was not met**" + unresolved_text(cover) + ")")
         << ". At the grid values the cover is a guarantee (of the linear analysis); between them "
            "it rests on that "
            "tolerance: the bound of a trajectory between two grid values is taken to lie within it "
            "of theirs.\n\n"
         << "| T after release [s] |";
-      for (const json& t : cover["trajectories"]) r << " " << num(t["value"], 5) << " [m] |";
+      for (const CoveredTrajectory& t : cover.trajectories) r << " " << num(t.value, 5) << " [m] |";
       r << " largest [m] |\n|---|";
-      for (std::size_t i = 0; i <= cover["trajectories"].size(); ++i) r << "---|";
+      for (std::size_t i = 0; i <= cover.trajectories.size(); ++i) r << "---|";
       r << "\n";
-      for (std::size_t i = 0; i < cover["records"].size(); ++i) {
-        r << "| " << num(cover["records"][i]["horizon_s"]) << " |";
-        for (const json& t : cover["trajectories"]) r << " " << num(t["bounds_m"][i]) << " |";
-        r << " " << num(cover["records"][i]["bound_m"]) << " |\n";
+      for (std::size_t i = 0; i < cover.records.size(); ++i) {
+        r << "| " << num(cover.records[i].horizon_s) << " |";
+        for (const CoveredTrajectory& t : cover.trajectories)
+          r << " " << num(t.bounds_m[i]) << " |";
+        r << " " << num(cover.records[i].bound_m) << " |\n";
       }
     }
   }
-  if (bounds.contains("sweep")) {
+  if (bounds) {
     r << "\n## Sweep over b (Fig. 7)\n\n| b | gain / phase margin | feasible | bound [m] | seconds "
          "|\n|---|---|---|---|---|\n";
-    for (const json& s : bounds["sweep"]) {
-      r << "| " << num(s["b"]) << " | " << num(s["gain_margin_db"], 3) << " dB / "
-        << num(s["phase_margin_deg"], 3) << " deg | " << (s["feasible"].get<bool>() ? "yes" : "no")
-        << " | " << num(s["bound_m"]) << " | " << num(s["seconds"], 3) << " |\n";
+    for (const BoundRecord& s : bounds->sweep) {
+      r << "| " << num(s.b) << " | " << num(s.gain_margin_db, 3) << " dB / "
+        << num(s.phase_margin_deg, 3) << " deg | " << (s.feasible ? "yes" : "no") << " | "
+        << num(s.bound_m) << " | " << num(s.seconds, 3) << " |\n";
     }
   }
-  if (done.contains("7-lower-bounds") && done["7-lower-bounds"].contains("rows")) {
-    const json& lb = done["7-lower-bounds"];
+  if (done.lower_bounds && done.lower_bounds->enabled) {
+    const LowerBoundsResult& lb = *done.lower_bounds;
     r << "\n## Lower and upper bounds (the worst-case search)\n\n"
          "|dh(T)| of a real trajectory (nonlinear lower bound), of the analysis model's worst case "
          "over the Delta "
@@ -510,36 +491,31 @@ void write_report(const StudyConfig& c, const json& done, const json& claims,
          "| b | IQC upper [m] | linear lower [m] | nonlinear lower [m] | Monte-Carlo worst [m] | "
          "gap | worst found |\n"
          "|---|---|---|---|---|---|---|\n";
-    for (const json& row : lb["rows"]) {
-      r << "| " << num(row["b"]) << " | " << num(row["upper_m"], 5) << " | "
-        << num(row["linear_lower_m"], 5) << " | " << num(row["nonlinear_lower_m"], 5) << " | "
-        << num(row["mc_worst_m"], 4) << " | "
-        << (row["gap"].is_null() ? std::string("-")
-                                 : num(100.0 * row["gap"].get<double>(), 3) + " %")
-        << " | "
-        << cell(row["nonlinear_kind"].get<std::string>() + ", " +
-                row["nonlinear_delta"].get<std::string>())
-        << " |\n";
+    for (const SandwichRow& row : lb.rows) {
+      r << "| " << num(row.b) << " | " << num(row.upper_m, 5) << " | " << num(row.linear_lower_m, 5)
+        << " | " << num(row.nonlinear_lower_m, 5) << " | " << num(row.mc_worst_m, 4) << " | "
+        << (row.gap ? num(100.0 * *row.gap, 3) + " %" : std::string("-")) << " | "
+        << cell(row.nonlinear_kind + ", " + row.nonlinear_delta) << " |\n";
     }
-    if (lb.contains("varied")) {
+    {  // the searches that vary the campaign's parameters too
       r << "\nAt the design b with the campaign's parameters varied as well (started from the "
            "worst above):\n\n"
            "| search | parameters (worst) | nonlinear lower [m] | covered by "
            "|\n|---|---|---|---|\n";
-      for (const auto& [name, v] : lb["varied"].items()) {
+      for (const auto& [name, v] : lb.varied) {
         std::string params;
-        for (const json& q : v["parameters"])
-          params += (params.empty() ? "" : ", ") + q["key"].get<std::string>() + " = " +
-                    num(q["worst"], 5) + " in [" + num(q["low"]) + ", " + num(q["high"]) + "]";
-        r << "| " << name << " | " << cell(params) << " | " << num(v["lower_m"], 5) << " | "
-          << (v.value("covered", false)
-                  ? "the covering envelope at T, " + num(v["covered_envelope_at_end_m"], 5) + " m"
+        for (const ParameterWorst& q : v.parameters)
+          params += (params.empty() ? "" : ", ") + q.key + " = " + num(q.worst, 5) + " in [" +
+                    num(q.low) + ", " + num(q.high) + "]";
+        r << "| " << name << " | " << cell(params) << " | " << num(v.lower_m, 5) << " | "
+          << (v.covered
+                  ? "the covering envelope at T, " + num(v.covered_envelope_at_end_m, 5) + " m"
                   : std::string("no bound yet (the covered bound is about the nominal trajectory, "
                                 "the envelope's bounds are the disk's)"))
           << " |\n";
       }
     }
-    r << "\nReplay the design b's worst: `" << lb["design_replay"].get<std::string>() << "`.\n";
+    r << "\nReplay the design b's worst: `" << lb.design_replay << "`.\n";
   }
   r << "\n## Figures\n\n![Fig. 7](figures/fig7_bound_vs_b.png)\n![Fig. "
        "8](figures/fig8_worst_case_replay.png)\n"
@@ -560,10 +536,11 @@ void write_report(const StudyConfig& c, const json& done, const json& claims,
     << (c.parameter_cover ? "the campaign's derivative factors as static real blocks"
                           : "off (the disk only)")
     << "\n"
-    << "- Monte-Carlo: " << num(mc.value("summary", json::object()).value("runs", json()))
+    << "- Monte-Carlo: "
+    << (summary != nullptr ? num(static_cast<double>(summary->runs)) : std::string("-"))
     << " runs, master seed "
-    << mc.value("summary", json::object()).value("master_seed", json()).dump() << ", campaign `"
-    << c.campaign_file << "`\n"
+    << (summary != nullptr ? std::to_string(summary->master_seed) : std::string("null"))
+    << ", campaign `" << c.campaign_file << "`\n"
     << "- hale " << HALE_VERSION << ", Eigen " << EIGEN_WORLD_VERSION << "." << EIGEN_MAJOR_VERSION
     << "." << EIGEN_MINOR_VERSION << ", SUNDIALS " << SUNDIALS_VERSION << ", compiler "
     << __VERSION__ << "\n";

@@ -1,4 +1,5 @@
-// The study's steps (study_steps.hpp): thin sequences of library calls, results as JSON.
+// The study's steps (study_steps.hpp): thin sequences of library calls, results as structs
+// (study_results.hpp).
 #include "cli/study/study_steps.hpp"
 
 #include <algorithm>
@@ -120,30 +121,34 @@ StudyProblems load_problems(const StepContext& x) {
   return load_problems_from(x.study_dir + "/2-linearize/problem.yaml", x);
 }
 
-// One robust bound at b (and final time tf_s if given) as a JSON record.
-json bound_record_quiet(iqc::AnalysisProblem p, double b, double tf_s, std::string& line,
-                        const json& seed = json()) {
+// A multiplier (search coordinates) that starts an analysis, or none.
+using Seed = std::optional<std::vector<double>>;
+
+// One robust bound at b (and final time tf_s if given).
+BoundRecord bound_record_quiet(iqc::AnalysisProblem p, double b, double tf_s, std::string& line,
+                               const Seed& seed = std::nullopt) {
   p.uncertainty.set_bound(b);
-  if (seed.is_array() && !seed.empty())
-    p.settings.seeds.insert(p.settings.seeds.begin(), seed.get<std::vector<double>>());
+  if (seed && !seed->empty()) p.settings.seeds.insert(p.settings.seeds.begin(), *seed);
   if (tf_s > 0.0) {
     p.horizon.tf_s = tf_s;
     iqc::validate_horizon(p, "horizons_s");
   }
   const iqc::AnalysisResult r = iqc::analyse(p);
-  json j;
-  j["b"] = b;
-  j["final_time_s"] = p.horizon.tf_s;
-  j["feasible"] = r.feasible;
-  j["gamma"] = r.feasible ? json(r.gamma) : json(nullptr);
-  j["bound_m"] = r.feasible ? json(r.bound) : json(nullptr);
-  j["reason"] = r.reason;
-  j["nominal_gamma"] = r.nominal_gamma;
-  j["riccati_solves"] = r.riccati_solves;
-  j["seconds"] = r.seconds;
-  j["theta"] = r.feasible ? json(r.theta) : json(nullptr);  // the multiplier, to seed neighbours
-  j["gain_margin_db"] = disk_gain_margin_db(b);
-  j["phase_margin_deg"] = disk_phase_margin_deg(b);
+  BoundRecord j;
+  j.b = b;
+  j.final_time_s = p.horizon.tf_s;
+  j.feasible = r.feasible;
+  if (r.feasible) {
+    j.gamma = r.gamma;
+    j.bound_m = r.bound;
+    j.theta = r.theta;
+  }
+  j.reason = r.reason;
+  j.nominal_gamma = r.nominal_gamma;
+  j.riccati_solves = r.riccati_solves;
+  j.seconds = r.seconds;
+  j.gain_margin_db = disk_gain_margin_db(b);
+  j.phase_margin_deg = disk_phase_margin_deg(b);
   std::ostringstream l;
   l << "    b = " << b << ", T = " << p.horizon.tf_s << " s: "
     << (r.feasible ? "bound " + std::to_string(r.bound) + " m" : "infeasible (" + r.reason + ")")
@@ -152,10 +157,10 @@ json bound_record_quiet(iqc::AnalysisProblem p, double b, double tf_s, std::stri
   return j;
 }
 
-json bound_record(const iqc::AnalysisProblem& p, double b, std::ostream& log, double tf_s = -1.0,
-                  const json& seed = json()) {
+BoundRecord bound_record(const iqc::AnalysisProblem& p, double b, std::ostream& log,
+                         double tf_s = -1.0, const Seed& seed = std::nullopt) {
   std::string line;
-  json j = bound_record_quiet(p, b, tf_s, line, seed);
+  BoundRecord j = bound_record_quiet(p, b, tf_s, line, seed);
   log << line << std::flush;
   return j;
 }
@@ -164,13 +169,14 @@ json bound_record(const iqc::AnalysisProblem& p, double b, std::ostream& log, do
 // analysis per worker: the population of one analysis does not keep two cores busy (its bisections
 // are sequential), whole analyses do. Each analysis is deterministic for any thread count, so the
 // results do not depend on the schedule; they come back in the order of `cases`.
-// `seeds`, if given, holds one multiplier (search coordinates, or null) per case: the optimum of
+// `seeds`, if given, holds one multiplier (search coordinates, or none) per case: the optimum of
 // a neighbouring problem, the first member of that analysis's population.
-std::vector<json> bound_records(const iqc::AnalysisProblem& p,
-                                const std::vector<std::pair<double, double>>& cases, int workers,
-                                std::ostream& log, const std::vector<json>& seeds = {}) {
-  std::vector<json> out(cases.size());
-  const auto seed_of = [&](std::size_t i) { return i < seeds.size() ? seeds[i] : json(); };
+std::vector<BoundRecord> bound_records(const iqc::AnalysisProblem& p,
+                                       const std::vector<std::pair<double, double>>& cases,
+                                       int workers, std::ostream& log,
+                                       const std::vector<Seed>& seeds = {}) {
+  std::vector<BoundRecord> out(cases.size());
+  const auto seed_of = [&](std::size_t i) { return i < seeds.size() ? seeds[i] : Seed(); };
   if (workers <= 1 || cases.size() <= 1) {
     for (std::size_t i = 0; i < cases.size(); ++i)
       out[i] = bound_record(p, cases[i].first, log, cases[i].second, seed_of(i));
@@ -198,12 +204,20 @@ std::vector<json> bound_records(const iqc::AnalysisProblem& p,
   return out;
 }
 
+// The result of an earlier step, which a later one needs (the study runs them in order and stops
+// after a step that later ones cannot do without failed).
+template <class Result>
+const Result& finished(const std::optional<Result>& result, const char* step) {
+  HALE_DEMAND(result.has_value(), std::string("the result of step ") + step);
+  return *result;
+}
+
 int worker_count(const StepContext& x) {
   const int hw = static_cast<int>(std::thread::hardware_concurrency());
   return bounded_threads(x.threads, hw, std::numeric_limits<int>::max());
 }
 
-void write_records_csv(const std::string& path, const json& records) {
+void write_records_csv(const std::string& path, const std::vector<BoundRecord>& records) {
   std::vector<std::string> cols = {
       "b",       "final_time_s",   "feasible",         "gamma",
       "bound_m", "gain_margin_db", "phase_margin_deg", "riccati_solves",
@@ -211,17 +225,17 @@ void write_records_csv(const std::string& path, const json& records) {
   Eigen::MatrixXd t(static_cast<Eigen::Index>(records.size()),
                     static_cast<Eigen::Index>(cols.size()));
   for (std::size_t i = 0; i < records.size(); ++i) {
-    const json& r = records[i];
+    const BoundRecord& r = records[i];
     const auto row = static_cast<Eigen::Index>(i);
-    t(row, 0) = r["b"];
-    t(row, 1) = r["final_time_s"];
-    t(row, 2) = r["feasible"].get<bool>() ? 1.0 : 0.0;
-    t(row, 3) = r["gamma"].is_null() ? std::nan("") : r["gamma"].get<double>();
-    t(row, 4) = r["bound_m"].is_null() ? std::nan("") : r["bound_m"].get<double>();
-    t(row, 5) = r["gain_margin_db"];
-    t(row, 6) = r["phase_margin_deg"];
-    t(row, 7) = r["riccati_solves"];
-    t(row, 8) = r["seconds"];
+    t(row, 0) = r.b;
+    t(row, 1) = r.final_time_s;
+    t(row, 2) = r.feasible ? 1.0 : 0.0;
+    t(row, 3) = r.gamma.value_or(std::nan(""));
+    t(row, 4) = r.bound_m.value_or(std::nan(""));
+    t(row, 5) = r.gain_margin_db;
+    t(row, 6) = r.phase_margin_deg;
+    t(row, 7) = static_cast<double>(r.riccati_solves);
+    t(row, 8) = r.seconds;
   }
   write_csv_file(path, cols, t);
 }
@@ -231,76 +245,73 @@ void write_records_csv(const std::string& path, const json& records) {
 double disk_gain_margin_db(double b) { return 20.0 * std::log10((1.0 + b) / (1.0 - b)); }
 double disk_phase_margin_deg(double b) { return 2.0 * std::atan(b) * 180.0 / std::numbers::pi; }
 
-json step_nominal(const StudyConfig& c, const StepContext& x) {
+NominalResult step_nominal(const StudyConfig& c, const StepContext& x) {
   const auto t0 = std::chrono::steady_clock::now();
   const sim::Scenario sc = sim::load_scenario(c.scenario_file, with_model(c, kNominal));
   const sim::SimulationResult r = sim::simulate(sc);
   sim::write_simulation_outputs(r, sc, x.dir);
-  json j;
-  j["status"] = sim::to_string(r.status);
-  j["reason"] = r.reason;
-  j["ok"] = r.status == sim::RunStatus::kOk;
-  j["release_s"] = sc.release_s;
-  j["end_s"] = sc.end_s;
-  j["final_altitude_m"] = final_value(r, "altitude_m");
-  j["min_altitude_after_release_m"] = r.min_altitude_after_release_m;
-  j["ground_clearance_m"] = sc.aircraft->ground_clearance_m;
-  // Height the CG can lose at the end before the airframe touches the ground.
-  j["clearance_at_end_m"] = final_value(r, "altitude_m") - sc.aircraft->ground_clearance_m;
-  j["seconds"] = seconds_since(t0);
+  NominalResult j;
+  j.status = sim::to_string(r.status);
+  j.reason = r.reason;
+  j.ok = r.status == sim::RunStatus::kOk;
+  j.release_s = sc.release_s;
+  j.end_s = sc.end_s;
+  j.final_altitude_m = final_value(r, "altitude_m");
+  j.min_altitude_after_release_m = r.min_altitude_after_release_m;
+  j.ground_clearance_m = sc.aircraft->ground_clearance_m;
+  j.clearance_at_end_m = final_value(r, "altitude_m") - sc.aircraft->ground_clearance_m;
+  j.seconds = seconds_since(t0);
   return j;
 }
 
-json step_linearize(const StudyConfig& c, const StepContext& x) {
+LinearizeResult step_linearize(const StudyConfig& c, const StepContext& x) {
   const auto t0 = std::chrono::steady_clock::now();
   const sim::Scenario sc = sim::load_scenario(c.scenario_file, with_model(c));
   const linearize::TakeoffAnalysisSettings s = analysis_settings(c, sc, c.design_bound);
   const linearize::TakeoffAnalysis a = linearize::analyse_takeoff(sc, s);
   if (a.ok) linearize::write_takeoff_analysis(a, s, x.dir);
-  json j;
-  j["ok"] = a.ok;
-  j["reason"] = a.reason;
-  if (a.ok) j["summary"] = linearize::summary_json(a, s);
-  j["order"] = a.ok ? a.reduced.models.front().nx() : 0;
-  j["nominal_gain"] = a.nominal_gain.gain;
-  j["nominal_gain_full"] = a.nominal_gain_full.gain;
-  j["disturbance_norm"] = a.wind.l2_norm;
-  j["horizon_s"] = {a.t0_s, a.tf_s};
-  j["seconds"] = seconds_since(t0);
+  LinearizeResult j;
+  j.ok = a.ok;
+  j.reason = a.reason;
+  if (a.ok) j.summary = linearize::summary_json(a, s);
+  j.order = a.ok ? a.reduced.models.front().nx() : 0;
+  j.nominal_gain = a.nominal_gain.gain;
+  j.nominal_gain_full = a.nominal_gain_full.gain;
+  j.disturbance_norm = a.wind.l2_norm;
+  j.horizon_s = {a.t0_s, a.tf_s};
+  j.seconds = seconds_since(t0);
   return j;
 }
 
-json step_bounds(const StudyConfig& c, const StepContext& x) {
+BoundsResult step_bounds(const StudyConfig& c, const StepContext& x) {
   const auto t0 = std::chrono::steady_clock::now();
   std::ostream& log = *x.log;
   const StudyProblems problems = load_problems(x);
   const iqc::AnalysisProblem& p = problems.disk;  // the sweep of Fig. 7 is the paper's set
-  const double clearance = (*x.done)["1-nominal"]["clearance_at_end_m"];
-  json j;
+  const double clearance = finished(x.done->nominal, kNominalStep).clearance_at_end_m;
+  const LinearizeResult& linearized = finished(x.done->linearize, kLinearizeStep);
+  BoundsResult j;
   log << "    design bound (the disk):\n";
-  j["design"] = bound_record(p, c.design_bound, log);
-  j["covered_parameters"] = json::array();
-  for (const json& ch : (*x.done)["2-linearize"]["summary"]["parameter_channels"])
-    j["covered_parameters"].push_back(ch["key"]);
+  j.design = bound_record(p, c.design_bound, log);
+  j.covered_parameters = linearized.parameter_channel_keys();
   if (problems.has_parameters) {
     log << "    covered bound (the disk and the dispersed derivative factors):\n";
     // Not seeded with the disk's optimum: the parameter blocks' G scalings decide feasibility, and
     // every start tried from it (with G = 0 or near the optimum's) was infeasible.
-    j["design_covered"] = bound_record(problems.covered, c.design_bound, log);
+    j.design_covered = bound_record(problems.covered, c.design_bound, log);
   } else {
-    j["design_covered"] = j["design"];
+    j.design_covered = j.design;
   }
   // The paper's wind scaling: its Eq. 17 energy used as the L2 norm of the wind (docs/study.md).
   // The bound is linear in the norm: gamma times that number.
-  const double paper_norm = (*x.done)["2-linearize"]["summary"]["wind"]["energy_m3ps2"];
-  const auto scaled = [&](const json& r) {
-    return r["feasible"].get<bool>() ? json(r["gamma"].get<double>() * paper_norm) : json(nullptr);
+  const double paper_norm = linearized.wind_energy_m3ps2();
+  const auto scaled = [&](const BoundRecord& r) {
+    return r.feasible ? std::optional<double>(r.gamma.value_or(std::nan("")) * paper_norm)
+                      : std::nullopt;
   };
-  j["paper_wind_scaling"] = {{"norm", paper_norm},
-                             {"bound_m", scaled(j["design"])},
-                             {"covered_bound_m", scaled(j["design_covered"])}};
+  j.paper_wind_scaling = {paper_norm, scaled(j.design), scaled(j.design_covered)};
   // Fig. 7: coarse steps until infeasible, then bisection of the edge.
-  json sweep = json::array();
+  std::vector<BoundRecord> sweep;
   double last_feasible = -1.0;
   double first_infeasible = -1.0;
   std::vector<double> coarse;
@@ -315,11 +326,11 @@ json step_bounds(const StudyConfig& c, const StepContext& x) {
     std::vector<std::pair<double, double>> wave;
     for (; k < coarse.size() && wave.size() < static_cast<std::size_t>(workers); ++k)
       wave.emplace_back(coarse[k], -1.0);
-    for (json& r : bound_records(p, wave, workers, log)) {
-      const double b = r["b"];
+    for (BoundRecord& r : bound_records(p, wave, workers, log)) {
+      const double b = r.b;
       if (first_infeasible >= 0.0 && b > first_infeasible) continue;  // beyond the edge: not needed
       sweep.push_back(r);
-      if (r["feasible"].get<bool>()) {
+      if (r.feasible) {
         last_feasible = std::max(last_feasible, b);
       } else if (first_infeasible < 0.0 || b < first_infeasible) {
         first_infeasible = b;
@@ -330,9 +341,8 @@ json step_bounds(const StudyConfig& c, const StepContext& x) {
   // contiguous feasible range only.
   if (first_infeasible >= 0.0) {
     last_feasible = -1.0;
-    for (const json& r : sweep) {
-      if (r["feasible"].get<bool>() && r["b"].get<double>() < first_infeasible)
-        last_feasible = std::max(last_feasible, r["b"].get<double>());
+    for (const BoundRecord& r : sweep) {
+      if (r.feasible && r.b < first_infeasible) last_feasible = std::max(last_feasible, r.b);
     }
   }
   if (first_infeasible > 0.0 && last_feasible >= 0.0) {
@@ -340,60 +350,55 @@ json step_bounds(const StudyConfig& c, const StepContext& x) {
     double hi = first_infeasible;
     while (hi - lo > c.sweep.resolution * (1.0 + 1e-9)) {
       const double mid = 0.5 * (lo + hi);
-      json r = bound_record(p, mid, log);
-      (r["feasible"].get<bool>() ? lo : hi) = mid;
+      BoundRecord r = bound_record(p, mid, log);
+      (r.feasible ? lo : hi) = mid;
       sweep.push_back(r);
     }
     last_feasible = lo;
     first_infeasible = hi;
   }
   std::sort(sweep.begin(), sweep.end(),
-            [](const json& a, const json& b) { return a["b"] < b["b"]; });
-  j["sweep"] = sweep;
-  j["largest_feasible_b"] = last_feasible >= 0.0 ? json(last_feasible) : json(nullptr);
-  j["first_infeasible_b"] = first_infeasible >= 0.0 ? json(first_infeasible) : json(nullptr);
+            [](const BoundRecord& a, const BoundRecord& b) { return a.b < b.b; });
+  j.sweep = sweep;
+  if (last_feasible >= 0.0) j.largest_feasible_b = last_feasible;
+  if (first_infeasible >= 0.0) j.first_infeasible_b = first_infeasible;
   // The first b whose bound exceeds the clearance at the end (or that has no bound at all).
   double impact = -1.0;
-  for (const json& r : sweep) {
-    if (!r["feasible"].get<bool>() || r["bound_m"].get<double>() > clearance) {
-      impact = r["b"];
+  for (const BoundRecord& r : sweep) {
+    if (!r.feasible || r.bound_m.value_or(std::nan("")) > clearance) {
+      impact = r.b;
       break;
     }
   }
-  j["clearance_m"] = clearance;
-  j["impact_b"] = impact >= 0.0 ? json(impact) : json(nullptr);
-  j["impact_by_infeasibility"] =
+  j.clearance_m = clearance;
+  if (impact >= 0.0) j.impact_b = impact;
+  j.impact_by_infeasibility =
       impact >= 0.0 && first_infeasible >= 0.0 && impact >= first_infeasible;
   if (impact >= 0.0) {
-    j["impact_gain_margin_db"] = disk_gain_margin_db(impact);
-    j["impact_phase_margin_deg"] = disk_phase_margin_deg(impact);
+    j.impact_gain_margin_db = disk_gain_margin_db(impact);
+    j.impact_phase_margin_deg = disk_phase_margin_deg(impact);
   }
   if (last_feasible >= 0.0) {
-    j["largest_feasible_gain_margin_db"] = disk_gain_margin_db(last_feasible);
-    j["largest_feasible_phase_margin_deg"] = disk_phase_margin_deg(last_feasible);
+    j.largest_feasible_gain_margin_db = disk_gain_margin_db(last_feasible);
+    j.largest_feasible_phase_margin_deg = disk_phase_margin_deg(last_feasible);
   }
   write_records_csv(x.dir + "/sweep.csv", sweep);
-  j["seconds"] = seconds_since(t0);
+  j.seconds = seconds_since(t0);
   return j;
 }
 
 // Bounds at c.horizon_bound for the final times release + T of the study.
 // `seeds`: the records of a neighbouring problem at the same horizons, whose multipliers start
 // these analyses (they then stop once they stall, docs/iqc.md).
-json horizon_records(const StudyConfig& c, const StepContext& x, const iqc::AnalysisProblem& p,
-                     const json& seeds = json()) {
+std::vector<BoundRecord> horizon_records(const StudyConfig& c, const StepContext& x,
+                                         const iqc::AnalysisProblem& p,
+                                         const std::vector<BoundRecord>& seeds = {}) {
   std::vector<std::pair<double, double>> cases;
   for (double T : c.horizons_s) cases.emplace_back(c.horizon_bound, p.horizon.t0_s + T);
-  std::vector<json> seed_list;
-  if (seeds.is_array())
-    for (const json& r : seeds) seed_list.push_back(r.value("theta", json()));
-  json records = json::array();
-  const std::vector<json> found = bound_records(p, cases, worker_count(x), *x.log, seed_list);
-  for (std::size_t i = 0; i < found.size(); ++i) {
-    json r = found[i];
-    r["horizon_s"] = c.horizons_s[i];
-    records.push_back(r);
-  }
+  std::vector<Seed> seed_list;
+  for (const BoundRecord& r : seeds) seed_list.push_back(r.theta);
+  std::vector<BoundRecord> records = bound_records(p, cases, worker_count(x), *x.log, seed_list);
+  for (std::size_t i = 0; i < records.size(); ++i) records[i].horizon_s = c.horizons_s[i];
   return records;
 }
 
@@ -447,9 +452,10 @@ std::vector<Overrides> parameter_corners(const std::vector<linearize::ParameterR
 // factors k at their nominal and at every corner of their box: the trajectories the analysis is
 // not made about (docs/study.md). Nonlinear runs on the output grid, in parallel (each its own
 // run; reduced in index order).
-json trajectory_term(const StudyConfig& c, const std::string& key, const DispersedValue& range,
-                     const std::vector<linearize::ParameterRange>& params,
-                     const std::string& file) {
+TrajectoryTerm trajectory_term(const StudyConfig& c, const std::string& key,
+                               const DispersedValue& range,
+                               const std::vector<linearize::ParameterRange>& params,
+                               const std::string& file) {
   const sim::SimulationResult nominal =
       sim::simulate(sim::load_scenario(c.scenario_file, with_model(c, kNominal)));
   const int ch = nominal.channel("altitude_m");
@@ -487,15 +493,18 @@ json trajectory_term(const StudyConfig& c, const std::string& key, const Dispers
   // factors
   Eigen::MatrixXd table = Eigen::MatrixXd::Zero(n, 5);
   table.col(0) = nominal.history.col(tc);
-  json runs = json::array();
+  TrajectoryTerm term;
+  term.runs = json::array();
   for (std::size_t i = 0; i < results.size(); ++i) {
     const sim::SimulationResult& r = results[i];
-    runs.push_back(
+    term.runs.push_back(
         {{"case", labels[i]}, {"status", sim::to_string(r.status)}, {"reason", r.reason}});
-    if (r.status != sim::RunStatus::kOk || r.history.rows() != n)
-      return {{"ok", false},
-              {"reason",
-               "the takeoff at " + labels[i] + ": " + sim::to_string(r.status) + " " + r.reason}};
+    if (r.status != sim::RunStatus::kOk || r.history.rows() != n) {
+      TrajectoryTerm failed;
+      failed.reason =
+          "the takeoff at " + labels[i] + ": " + sim::to_string(r.status) + " " + r.reason;
+      return failed;
+    }
     const Eigen::VectorXd dh = r.history.col(ch) - nominal.history.col(ch);
     table.col(1) = table.col(1).cwiseMax(dh.cwiseAbs());
     const auto sample = static_cast<int>(i % static_cast<std::size_t>(c.trajectory_samples));
@@ -509,25 +518,22 @@ json trajectory_term(const StudyConfig& c, const std::string& key, const Dispers
                  {"time_s", "max_abs_dev_altitude_m", "dev_altitude_m_at_low",
                   "dev_altitude_m_at_high", "max_abs_dev_altitude_m_nominal_factors"},
                  table);
-  json params_json = json::array();
+  term.ok = true;
+  term.parameters = json::array();
   for (const auto& q : params)
-    params_json.push_back({{"key", parameter_key(q)}, {"low", q.low}, {"high", q.high}});
-  return {{"ok", true},
-          {"reason", ""},
-          {"runs", runs},
-          {"parameters", params_json},
-          {"max_m", table.col(1).maxCoeff()},
-          {"max_nominal_factors_m", table.col(4).maxCoeff()}};
+    term.parameters.push_back({{"key", parameter_key(q)}, {"low", q.low}, {"high", q.high}});
+  term.max_m = table.col(1).maxCoeff();
+  term.max_nominal_factors_m = table.col(4).maxCoeff();
+  return term;
 }
 
 // The largest relative difference of two trajectories' bounds over the horizons (infinite where
 // either is infeasible).
-double neighbour_difference(const json& a, const json& b) {
+double neighbour_difference(const std::vector<BoundRecord>& a, const std::vector<BoundRecord>& b) {
   double worst = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) {
-    if (!a[i]["feasible"].get<bool>() || !b[i]["feasible"].get<bool>())
-      return std::numeric_limits<double>::infinity();
-    const double x = a[i]["bound_m"], y = b[i]["bound_m"];
+    if (!a[i].feasible || !b[i].feasible) return std::numeric_limits<double>::infinity();
+    const double x = a[i].bound_m.value_or(std::nan("")), y = b[i].bound_m.value_or(std::nan(""));
     worst = std::max(worst, std::abs(x - y) / std::max(x, y));
   }
   return worst;
@@ -539,23 +545,24 @@ double neighbour_difference(const json& a, const json& b) {
 // neighbouring optima, so the polish alone goes a short way each time; started from the longest
 // horizon's optimum, the shortest took five times the solves (1574 against 324). One after
 // another, each analysis with every thread of the study.
-json chained_horizon_records(const StudyConfig& c, const StepContext& x,
-                             const iqc::AnalysisProblem& p, const json& theta) {
-  std::vector<json> found(c.horizons_s.size());
-  json seed = theta;
+std::vector<BoundRecord> chained_horizon_records(const StudyConfig& c, const StepContext& x,
+                                                 const iqc::AnalysisProblem& p, const Seed& theta) {
+  std::vector<BoundRecord> found(c.horizons_s.size());
+  Seed seed = theta;
   for (std::size_t k = c.horizons_s.size(); k-- > 0;) {
     found[k] = bound_record(p, c.horizon_bound, *x.log, p.horizon.t0_s + c.horizons_s[k], seed);
-    found[k]["horizon_s"] = c.horizons_s[k];
-    if (found[k]["feasible"].get<bool>()) seed = found[k]["theta"];
+    found[k].horizon_s = c.horizons_s[k];
+    if (found[k].feasible) seed = found[k].theta;
   }
-  return json(found);
+  return found;
 }
 
 // The bounds over the horizons about the trajectory at `value` of the covered key, as the
 // linearisation step makes them, seeded with a neighbour's multipliers; written to `dir`.
-json trajectory_records(const StudyConfig& c, const StepContext& x, const std::string& key,
-                        double value, const json& seeds, const std::string& dir,
-                        std::string& failure) {
+std::vector<BoundRecord> trajectory_records(const StudyConfig& c, const StepContext& x,
+                                            const std::string& key, double value,
+                                            const std::vector<BoundRecord>& seeds,
+                                            const std::string& dir, std::string& failure) {
   *x.log << "    trajectory at " << key << " = " << value << ":\n" << std::flush;
   const sim::Scenario sc =
       sim::load_scenario(c.scenario_file, with_model(c, {{key, number_text(value)}}));
@@ -563,7 +570,7 @@ json trajectory_records(const StudyConfig& c, const StepContext& x, const std::s
   const linearize::TakeoffAnalysis a = linearize::analyse_takeoff(sc, s);
   if (!a.ok) {
     failure = "linearisation at " + key + " = " + number_text(value) + ": " + a.reason;
-    return json();
+    return {};
   }
   linearize::write_takeoff_analysis(a, s, dir);
   return horizon_records(c, x, envelope_problem(load_problems_from(dir + "/problem.yaml", x)),
@@ -573,31 +580,36 @@ json trajectory_records(const StudyConfig& c, const StepContext& x, const std::s
 // The envelope's cover of a dispersed trajectory value (c.trajectory_cover): the bounds over the
 // horizons about the trajectories of a grid of its values, refined until neighbouring
 // bounds differ by less than the tolerance, and the trajectory term.
-json trajectory_cover(const StudyConfig& c, const StepContext& x, const json& nominal_records) {
-  const std::string& key = c.trajectory_cover;
+TrajectoryCover trajectory_cover(const StudyConfig& c, const StepContext& x,
+                                 const std::vector<BoundRecord>& nominal_records) {
+  TrajectoryCover cover;
+  cover.key = c.trajectory_cover;
+  const std::string& key = cover.key;
   DispersedValue range;
-  if (!dispersed_range(c, key, range)) return {{"key", key}, {"dispersed", false}};
-  json cover = {{"key", key},         {"dispersed", true}, {"low", range.low},
-                {"high", range.high}, {"ok", true},        {"reason", ""}};
+  if (!dispersed_range(c, key, range)) return cover;
+  cover.dispersed = true;
+  cover.low = range.low;
+  cover.high = range.high;
+  cover.ok = true;
   const sim::Scenario sc = sim::load_scenario(c.scenario_file, with_model(c));
-  cover["term"] =
+  cover.term =
       trajectory_term(c, key, range, covered_parameters(c, sc), x.dir + "/trajectory_term.csv");
-  if (!cover["term"]["ok"].get<bool>()) {
-    cover["ok"] = false;
-    cover["reason"] = cover["term"]["reason"];
+  if (!cover.term.ok) {
+    cover.ok = false;
+    cover.reason = cover.term.reason;
     return cover;
   }
   // The grid: the nominal trajectory (its records given), both ends, then midpoints of every
   // interval whose ends' bounds differ by more than the tolerance, until none does or the grid
   // has grid_points values.
-  std::map<double, json> grid = {{range.nominal, nominal_records}};
-  const auto add = [&](double value, const json& seeds) {
+  std::map<double, std::vector<BoundRecord>> grid = {{range.nominal, nominal_records}};
+  const auto add = [&](double value, const std::vector<BoundRecord>& seeds) {
     std::string failure;
-    json records = trajectory_records(c, x, key, value, seeds,
-                                      x.dir + "/trajectory_" + number_text(value), failure);
+    std::vector<BoundRecord> records = trajectory_records(
+        c, x, key, value, seeds, x.dir + "/trajectory_" + number_text(value), failure);
     if (!failure.empty()) {
-      cover["ok"] = false;
-      cover["reason"] = failure;
+      cover.ok = false;
+      cover.reason = failure;
       return false;
     }
     grid[value] = records;
@@ -610,11 +622,11 @@ json trajectory_cover(const StudyConfig& c, const StepContext& x, const json& no
   // remove (it is reported).
   const double min_width = (range.high - range.low) / (c.trajectory_grid_points - 1) * (1.0 + 1e-9);
   double largest = 0.0;
-  json unresolved = json::array();
+  std::vector<UnresolvedInterval> unresolved;
   for (;;) {
-    std::vector<std::pair<double, const json*>> split;  // midpoint, seeds
+    std::vector<std::pair<double, const std::vector<BoundRecord>*>> split;  // midpoint, seeds
     largest = 0.0;
-    unresolved = json::array();
+    unresolved.clear();
     for (auto it = grid.begin(); std::next(it) != grid.end(); ++it) {
       const auto next = std::next(it);
       const double d = neighbour_difference(it->second, next->second);
@@ -623,45 +635,42 @@ json trajectory_cover(const StudyConfig& c, const StepContext& x, const json& no
       if (next->first - it->first > min_width) {
         split.emplace_back(0.5 * (it->first + next->first), &it->second);
       } else {
-        unresolved.push_back({{"from", it->first}, {"to", next->first}, {"difference", d}});
+        unresolved.push_back({it->first, next->first, d});
       }
     }
     if (split.empty() || grid.size() >= static_cast<std::size_t>(c.trajectory_grid_points)) break;
     for (const auto& [mid, seeds] : split) {
       if (grid.size() >= static_cast<std::size_t>(c.trajectory_grid_points)) break;
-      const json seed_records = *seeds;  // copied: add() changes the map
+      const std::vector<BoundRecord> seed_records = *seeds;  // copied: add() changes the map
       if (!add(mid, seed_records)) return cover;
     }
   }
-  json combined = nominal_records;  // the largest bound of each horizon over the grid
-  json trajectories = json::array();
+  std::vector<BoundRecord> combined = nominal_records;  // the largest bound of each horizon
   for (const auto& [value, records] : grid) {
     for (std::size_t i = 0; i < records.size(); ++i) {
-      json& m = combined[i];
+      BoundRecord& m = combined[i];
       if (value == range.nominal) continue;
-      m["gamma"] = nullptr;  // a largest bound over problems, not one problem's gain
-      m["riccati_solves"] =
-          m["riccati_solves"].get<long>() + records[i]["riccati_solves"].get<long>();
-      m["seconds"] = m["seconds"].get<double>() + records[i]["seconds"].get<double>();
-      if (!records[i]["feasible"].get<bool>()) {
-        m["feasible"] = false;
-        m["bound_m"] = nullptr;
-      } else if (m["feasible"].get<bool>()) {
-        m["bound_m"] = std::max(m["bound_m"].get<double>(), records[i]["bound_m"].get<double>());
+      m.gamma.reset();  // a largest bound over problems, not one problem's gain
+      m.riccati_solves += records[i].riccati_solves;
+      m.seconds += records[i].seconds;
+      if (!records[i].feasible) {
+        m.feasible = false;
+        m.bound_m.reset();
+      } else if (m.feasible) {
+        m.bound_m =
+            std::max(m.bound_m.value_or(std::nan("")), records[i].bound_m.value_or(std::nan("")));
       }
     }
-    json bounds = json::array();
-    for (const json& r : records) bounds.push_back(r["bound_m"]);
-    trajectories.push_back({{"value", value}, {"bounds_m", bounds}, {"records", records}});
+    CoveredTrajectory t{value, {}, records};
+    for (const BoundRecord& r : records) t.bounds_m.push_back(r.bound_m);
+    cover.trajectories.push_back(t);
   }
-  cover["trajectories"] = trajectories;
-  cover["grid"] = json::array();
-  for (const auto& [value, records] : grid) cover["grid"].push_back(value);
-  cover["tolerance"] = c.trajectory_tolerance;
-  cover["largest_neighbour_difference"] = largest;
-  cover["tolerance_met"] = largest <= c.trajectory_tolerance;
-  cover["unresolved_intervals"] = unresolved;  // narrowest intervals still above the tolerance
-  cover["records"] = combined;
+  for (const auto& [value, records] : grid) cover.grid.push_back(value);
+  cover.tolerance = c.trajectory_tolerance;
+  cover.largest_neighbour_difference = largest;
+  cover.tolerance_met = largest <= c.trajectory_tolerance;
+  cover.unresolved_intervals = unresolved;  // narrowest intervals still above the tolerance
+  cover.records = combined;
   return cover;
 }
 
@@ -671,44 +680,41 @@ void check_study_inputs(const StudyConfig& c) {
   (void)covered_parameters(c, sim::load_scenario(c.scenario_file, with_model(c)));
 }
 
-json step_horizons(const StudyConfig& c, const StepContext& x) {
+HorizonsResult step_horizons(const StudyConfig& c, const StepContext& x) {
   const auto t0 = std::chrono::steady_clock::now();
   const StudyProblems problems = load_problems(x);
-  const json bounds = x.done->value("3-bounds", json::object());
-  const json design =
-      bounds.value(problems.has_parameters ? "design_covered" : "design", json::object());
-  const json records =
-      chained_horizon_records(c, x, envelope_problem(problems), design.value("theta", json()));
-  write_records_csv(x.dir + "/horizons.csv", records);
-  json j;
-  j["set"] = envelope_set(problems);
-  j["b"] = c.horizon_bound;
-  j["release_s"] = problems.disk.horizon.t0_s;
-  j["records"] = records;
+  const BoundsResult& bounds = finished(x.done->bounds, kBoundsStep);
+  const BoundRecord& design = problems.has_parameters ? bounds.design_covered : bounds.design;
+  HorizonsResult j;
+  j.records = chained_horizon_records(c, x, envelope_problem(problems), design.theta);
+  write_records_csv(x.dir + "/horizons.csv", j.records);
+  j.set = envelope_set(problems);
+  j.b = c.horizon_bound;
+  j.release_s = problems.disk.horizon.t0_s;
   if (!c.trajectory_cover.empty()) {
-    j["cover"] = trajectory_cover(c, x, records);
-    if (j["cover"].contains("records"))
-      write_records_csv(x.dir + "/horizons_cover.csv", j["cover"]["records"]);
+    j.cover = trajectory_cover(c, x, j.records);
+    if (j.cover->ok)  // its records: the largest bounds over the grid
+      write_records_csv(x.dir + "/horizons_cover.csv", j.cover->records);
   }
-  j["seconds"] = seconds_since(t0);
+  j.seconds = seconds_since(t0);
   return j;
 }
 
-json step_worst_case(const StudyConfig& c, const StepContext& x) {
+WorstCaseResult step_worst_case(const StudyConfig& c, const StepContext& x) {
   const auto t0 = std::chrono::steady_clock::now();
   iqc::AnalysisProblem p = load_problems(x).disk;  // the paper's comparison: the disk alone
   p.uncertainty.set_bound(c.replay_bound);
   const iqc::AnalysisResult r = iqc::analyse(p);
-  json j;
-  j["b"] = c.replay_bound;
-  j["feasible"] = r.feasible;
-  j["reason"] = r.reason;
-  j["bound_m"] = r.feasible ? json(r.bound) : json(nullptr);
-  j["gamma"] = r.gamma;
-  j["nominal_gamma"] = r.nominal_gamma;
-  j["iqc_seconds"] = r.seconds;
+  WorstCaseResult j;
+  j.b = c.replay_bound;
+  j.feasible = r.feasible;
+  j.reason = r.reason;
+  if (r.feasible) j.bound_m = r.bound;
+  j.gamma = r.gamma;
+  j.nominal_gamma = r.nominal_gamma;
+  j.iqc_seconds = r.seconds;
   if (!r.feasible) {
-    j["seconds"] = seconds_since(t0);
+    j.seconds = seconds_since(t0);
     return j;
   }
   // The wind to replay: the exact worst case of the nominal system (Gramian and adjoint), as in
@@ -717,14 +723,13 @@ json step_worst_case(const StudyConfig& c, const StepContext& x) {
   nominal.uncertainty = iqc::IqcMultiplier();
   const iqc::AnalysisResult rn = iqc::analyse(nominal);
   const iqc::Signal sig = iqc::worst_case_disturbance(nominal, rn);
-  j["nominal_bound_m"] = rn.bound;
+  j.nominal_bound_m = rn.bound;
   const std::string channel = p.plant.input_names.size() > static_cast<std::size_t>(p.nw)
                                   ? p.plant.input_names[static_cast<std::size_t>(p.nw)]
                                   : "wind_down_mps";
-  const double nominal_h = (*x.done)["1-nominal"]["final_altitude_m"];
+  const double nominal_h = finished(x.done->nominal, kNominalStep).final_altitude_m;
   // The disturbance set is symmetric: both signs are worst cases of |e(T)|; the nonlinear
   // aircraft answers them differently, so both are replayed.
-  json replays = json::array();
   for (double sign : {1.0, -1.0}) {
     const std::string tag = sign > 0 ? "plus" : "minus";
     Eigen::MatrixXd table(sig.values.rows(), 2);
@@ -743,25 +748,18 @@ json step_worst_case(const StudyConfig& c, const StepContext& x) {
     sc.wind.series_file = wind_file;
     const sim::SimulationResult sr = sim::simulate(sc);
     sim::write_simulation_outputs(sr, sc, x.dir + "/replay_" + tag);
-    json rp;
-    rp["sign"] = sign;
-    rp["status"] = sim::to_string(sr.status);
-    rp["reason"] = sr.reason;
-    rp["final_altitude_m"] = final_value(sr, "altitude_m");
-    rp["deviation_m"] = final_value(sr, "altitude_m") - nominal_h;
-    replays.push_back(rp);
+    j.replays.push_back({sign, sim::to_string(sr.status), sr.reason, final_value(sr, "altitude_m"),
+                         final_value(sr, "altitude_m") - nominal_h});
   }
   // The downward replay is the one that matters for the ground; report it first.
-  const bool minus_down =
-      replays[1]["deviation_m"].get<double>() < replays[0]["deviation_m"].get<double>();
-  j["replays"] = replays;
-  j["down"] = replays[minus_down ? 1 : 0];
-  j["wind_l2_norm"] = sig.l2_norm;
-  j["seconds"] = seconds_since(t0);
+  const bool minus_down = j.replays[1].deviation_m < j.replays[0].deviation_m;
+  j.down = j.replays[minus_down ? 1 : 0];
+  j.wind_l2_norm = sig.l2_norm;
+  j.seconds = seconds_since(t0);
   return j;
 }
 
-json step_montecarlo(const StudyConfig& c, const StepContext& x) {
+MonteCarloResult step_montecarlo(const StudyConfig& c, const StepContext& x) {
   const auto t0 = std::chrono::steady_clock::now();
   mc::CampaignOptions o;
   o.campaign_file = c.campaign_file;
@@ -769,34 +767,33 @@ json step_montecarlo(const StudyConfig& c, const StepContext& x) {
   o.threads = x.threads;
   o.out_dir = x.dir;
   o.resume = x.resume && fs::exists(x.dir + "/journal.jsonl");
-  const json& design =
-      (*x.done)["3-bounds"]["design_covered"];  // the bound that covers the campaign's set
-  if (!design["bound_m"].is_null()) o.bound = design["bound_m"].get<double>();
+  // The bound that covers the campaign's set.
+  const BoundRecord& design = finished(x.done->bounds, kBoundsStep).design_covered;
+  if (design.bound_m) o.bound = *design.bound_m;
   o.quiet = x.quiet;
   for (const auto& m : c.model_overrides) o.set.push_back(m.path + "=" + m.value);
   std::ostringstream out;
   const int code = mc::run_campaign_command(o, cli::bind_takeoff, out);
-  json j;
-  j["exit_code"] = code;
-  j["ok"] = code == 0;
-  j["output"] = out.str();
+  MonteCarloResult j;
+  j.exit_code = code;
+  j.ok = code == 0;
+  j.output = out.str();
   if (code == 0) {
     std::ifstream in(x.dir + "/summary.json");
-    j["summary"] = json::parse(in);
+    j.summary = json::parse(in).get<CampaignSummary>();
   }
-  j["seconds"] = seconds_since(t0);
+  j.seconds = seconds_since(t0);
   return j;
 }
 
 namespace {
 // The b of the sweep for the further searches: `count` feasible ones other than the design b,
 // spread evenly over the feasible range (by index of the sorted records).
-std::vector<json> other_bound_records(const StudyConfig& c, const json& bounds) {
-  std::vector<json> feasible;
-  for (const json& r : bounds["sweep"])
-    if (r["feasible"].get<bool>() && std::abs(r["b"].get<double>() - c.design_bound) > 1e-9)
-      feasible.push_back(r);
-  std::vector<json> out;
+std::vector<BoundRecord> other_bound_records(const StudyConfig& c, const BoundsResult& bounds) {
+  std::vector<BoundRecord> feasible;
+  for (const BoundRecord& r : bounds.sweep)
+    if (r.feasible && std::abs(r.b - c.design_bound) > 1e-9) feasible.push_back(r);
+  std::vector<BoundRecord> out;
   const auto n = static_cast<int>(feasible.size());
   const int k = std::min(c.lower_other_bounds, n);
   for (int i = 0; i < k; ++i) {
@@ -807,35 +804,23 @@ std::vector<json> other_bound_records(const StudyConfig& c, const json& bounds) 
   return out;
 }
 
-json sandwich_row(const worstcase::Sandwich& s, const std::string& search, double mc_worst) {
-  json r = worstcase::to_json(s);
-  r["search"] = search;
-  r["mc_worst_m"] = mc_worst;
-  return r;
-}
-
 // The envelope that covers the campaign's dispersed trajectory value at T (the largest bound about
 // the trajectories at the ends of its range plus the trajectory term), or NaN.
 double covered_envelope_at_end(const StepContext& x) {
-  const json& hz = (*x.done)["4-horizons"];
-  if (!hz.contains("cover") || !hz["cover"].value("ok", false) ||
-      !hz["cover"].value("dispersed", false))
-    return std::nan("");
-  const json& last = hz["cover"]["records"].back();
-  if (!last["feasible"].get<bool>()) return std::nan("");
+  const HorizonsResult& hz = finished(x.done->horizons, kHorizonsStep);
+  if (!hz.cover || !hz.cover->ok || !hz.cover->dispersed) return std::nan("");
+  const BoundRecord& last = hz.cover->records.back();
+  if (!last.feasible) return std::nan("");
   const CsvTable tt = read_csv(x.study_dir + "/4-horizons/trajectory_term.csv");
   const Eigen::VectorXd term = tt.col("max_abs_dev_altitude_m", "trajectory_term.csv");
-  return last["bound_m"].get<double>() + term(term.size() - 1);
+  return last.bound_m.value_or(std::nan("")) + term(term.size() - 1);
 }
-
-double number_or_nan(const json& v) { return v.is_null() ? std::nan("") : v.get<double>(); }
 
 // The largest |dh(t_end)| of the campaign, or NaN.
 double campaign_worst(const StepContext& x) {
-  const json& mc = (*x.done)["6-montecarlo"];
-  if (!mc.value("ok", false)) return std::nan("");
-  const json& end = mc["summary"]["deviation"]["end"];
-  return std::max(std::abs(end["min"].get<double>()), std::abs(end["max"].get<double>()));
+  const MonteCarloResult& mc = finished(x.done->montecarlo, kMonteCarloStep);
+  if (!mc.ok || !mc.summary) return std::nan("");
+  return std::max(std::abs(mc.summary->end_min), std::abs(mc.summary->end_max));
 }
 
 // The search settings of the study: its scenario and model, the campaign's 1-cos family.
@@ -852,9 +837,11 @@ worstcase::TakeoffSearchSettings base_search(const StudyConfig& c, const StepCon
 }
 
 // A search at the design b that also varies the campaign's parameters (all of them, or only the
-// covered dispersion), started from the design's worst; written to dir, reported as JSON.
-json varied_search(const StudyConfig& c, const worstcase::TakeoffSearchSettings& design_settings,
-                   const worstcase::TakeoffSearchResult& design, bool all, const std::string& dir) {
+// covered dispersion), started from the design's worst; written to dir.
+VariedSearch varied_search(const StudyConfig& c,
+                           const worstcase::TakeoffSearchSettings& design_settings,
+                           const worstcase::TakeoffSearchResult& design, bool all,
+                           const std::string& dir) {
   worstcase::TakeoffSearchSettings s = design_settings;
   cli::apply_campaign(c.campaign_file, c.scenario_file, true, s);
   if (!all)
@@ -865,49 +852,46 @@ json varied_search(const StudyConfig& c, const worstcase::TakeoffSearchSettings&
   s.rounds = 1;
   const worstcase::TakeoffSearchResult r = worstcase::search_takeoff(s);
   worstcase::write_realisation(s, r, r.best, dir);
-  json j;
-  j["parameters"] = json::array();
+  VariedSearch j;
   for (std::size_t i = 0; i < s.parameters.size(); ++i)
-    j["parameters"].push_back({{"key", s.parameters[i].key},
-                               {"low", s.parameters[i].lo},
-                               {"high", s.parameters[i].hi},
-                               {"worst", r.best.realisation.parameters[i]}});
-  j["deviation_m"] = r.best.evaluation.deviation_m;
-  j["lower_m"] = std::abs(r.best.evaluation.deviation_m);
-  j["status"] = r.best.evaluation.status;
-  j["delta"] = r.best.realisation.delta.describe();
-  j["kind"] = r.best.realisation.gust ? "one_minus_cosine" : "wind_series";
-  j["simulations"] = r.simulations;
-  j["seconds"] = r.seconds;
+    j.parameters.push_back({s.parameters[i].key, s.parameters[i].lo, s.parameters[i].hi,
+                            r.best.realisation.parameters[i]});
+  j.deviation_m = r.best.evaluation.deviation_m;
+  j.lower_m = std::abs(r.best.evaluation.deviation_m);
+  j.status = r.best.evaluation.status;
+  j.delta = r.best.realisation.delta.describe();
+  j.kind = r.best.realisation.gust ? "one_minus_cosine" : "wind_series";
+  j.simulations = r.simulations;
+  j.seconds = r.seconds;
   return j;
 }
 
-void log_sandwich(std::ostream& log, const json& rows) {
-  const auto text = [](const json& v, double scale = 1.0) {
+void log_sandwich(std::ostream& log, const std::vector<SandwichRow>& rows) {
+  const auto text = [](const std::optional<double>& v, double scale = 1.0) {
     std::ostringstream t;
     t.precision(6);
-    if (v.is_null()) {
+    if (!v) {
       t << "-";
     } else {
-      t << scale * v.get<double>();
+      t << scale * *v;
     }
     return t.str();
   };
   log << "    the sandwich, |dh(T)| [m]: linear lower, nonlinear lower (a trajectory) and IQC "
          "upper, gap\n";
-  for (const json& r : rows)
-    log << "      b = " << text(r["b"]) << ": " << text(r["linear_lower_m"]) << ", "
-        << text(r["nonlinear_lower_m"]) << ", " << text(r["upper_m"]) << ", gap "
-        << text(r["gap"], 100.0) << " %\n";
+  for (const SandwichRow& r : rows)
+    log << "      b = " << text(r.b) << ": " << text(r.linear_lower_m) << ", "
+        << text(r.nonlinear_lower_m) << ", " << text(r.upper_m) << ", gap " << text(r.gap, 100.0)
+        << " %\n";
 }
 
-void write_lower_bounds_csv(const std::string& path, const json& rows) {
+void write_lower_bounds_csv(const std::string& path, const std::vector<SandwichRow>& rows) {
+  const double nan = std::nan("");
   Eigen::MatrixXd table(static_cast<Eigen::Index>(rows.size()), 6);
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    const json& r = rows[i];
-    table.row(static_cast<Eigen::Index>(i)) << r["b"].get<double>(), number_or_nan(r["upper_m"]),
-        r["linear_lower_m"].get<double>(), number_or_nan(r["nonlinear_lower_m"]),
-        number_or_nan(r["mc_worst_m"]), number_or_nan(r["gap"]);
+    const SandwichRow& r = rows[i];
+    table.row(static_cast<Eigen::Index>(i)) << r.b, r.upper_m.value_or(nan), r.linear_lower_m,
+        r.nonlinear_lower_m.value_or(nan), r.mc_worst_m, r.gap.value_or(nan);
   }
   write_csv_file(path,
                  {"b", "iqc_upper_m", "linear_lower_m", "nonlinear_lower_m", "mc_worst_m", "gap"},
@@ -915,16 +899,16 @@ void write_lower_bounds_csv(const std::string& path, const json& rows) {
 }
 }  // namespace
 
-json step_lower_bounds(const StudyConfig& c, const StepContext& x) {
+LowerBoundsResult step_lower_bounds(const StudyConfig& c, const StepContext& x) {
   const auto t0 = std::chrono::steady_clock::now();
   std::ostream& log = *x.log;
-  json j;
-  j["enabled"] = c.lower_bounds;
+  LowerBoundsResult j;
+  j.enabled = c.lower_bounds;
   if (!c.lower_bounds) return j;
   const iqc::AnalysisProblem p = load_problems(x).disk;  // the search's Delta is the disk's
   const worstcase::TakeoffSearchSettings base = base_search(c, x);
   const double mc_worst = campaign_worst(x);
-  json rows = json::array();
+  std::vector<SandwichRow>& rows = j.rows;
 
   // At the design b: wind and Delta about the nominal trajectory (against the bound).
   log << "    design b = " << c.design_bound << ": wind and Delta\n";
@@ -933,49 +917,50 @@ json step_lower_bounds(const StudyConfig& c, const StepContext& x) {
   worstcase::complete_search_settings(p, c.design_bound, design_settings);
   worstcase::write_realisation(design_settings, *design.nonlinear, design.nonlinear->best,
                                x.dir + "/worst-design");
-  rows.push_back(sandwich_row(design, "nominal", mc_worst));
+  rows.push_back(SandwichRow::of(worstcase::to_json(design), "nominal", mc_worst));
   for (const auto& l : design.nonlinear->log) log << "      " << l << "\n";
 
   // With the covered dispersion (against the envelope that covers it, at T) and with every
   // campaign parameter (reported: the aerodynamic factors are not covered by a bound yet).
-  json varied = json::object();
   for (const bool all : {false, true}) {
     if (!all && c.trajectory_cover.empty()) continue;
     const std::string name = all ? "all_parameters" : "covered_dispersion";
     log << "    design b: wind, Delta and "
         << (all ? "every campaign parameter" : c.trajectory_cover) << "\n";
-    json v = varied_search(c, design_settings, *design.nonlinear, all, x.dir + "/worst-" + name);
+    VariedSearch v =
+        varied_search(c, design_settings, *design.nonlinear, all, x.dir + "/worst-" + name);
     // The covering envelope at T (the bounds about the grid of the covered dispersion plus the
     // trajectory term) covers the search that varies that dispersion. Its bounds are the disk's,
     // so it does not cover the derivative factors' effect on the wind's response: the search with
     // every parameter has no bound yet.
     const double covered = covered_envelope_at_end(x);
-    v["covered_envelope_at_end_m"] = std::isfinite(covered) ? json(covered) : json(nullptr);
-    v["covered"] = !all;
-    log << "      |dh(T)| = " << v["lower_m"].get<double>() << " m (" << v["simulations"]
-        << " runs, " << v["seconds"] << " s)\n";
-    varied[name] = v;
+    if (std::isfinite(covered)) v.covered_envelope_at_end_m = covered;
+    v.covered = !all;
+    // The runs and the seconds as JSON prints them.
+    log << "      |dh(T)| = " << v.lower_m << " m (" << json(v.simulations) << " runs, "
+        << json(v.seconds) << " s)\n";
+    j.varied[name] = v;
   }
-  j["varied"] = varied;
 
   // Further b of the sweep: wind and Delta, a shorter search, the sweep's bound.
   worstcase::TakeoffSearchSettings quick = base;
   quick.rounds = 1;
   quick.ascent_iterations = std::min(2, c.lower_iterations);
   quick.one_minus_cosine = false;
-  for (const json& rec : other_bound_records(c, (*x.done)["3-bounds"])) {
-    const double b = rec["b"];
+  for (const BoundRecord& rec : other_bound_records(c, finished(x.done->bounds, kBoundsStep))) {
+    const double b = rec.b;
     log << "    b = " << b << ": wind and Delta\n";
-    rows.push_back(sandwich_row(worstcase::sandwich_at(p, b, quick, rec["bound_m"].get<double>()),
-                                "nominal", mc_worst));
+    rows.push_back(SandwichRow::of(
+        worstcase::to_json(worstcase::sandwich_at(p, b, quick, rec.bound_m.value_or(std::nan("")))),
+        "nominal", mc_worst));
   }
-  std::sort(rows.begin(), rows.end(), [](const json& a, const json& b) { return a["b"] < b["b"]; });
-  j["rows"] = rows;
+  std::sort(rows.begin(), rows.end(),
+            [](const SandwichRow& a, const SandwichRow& b) { return a.b < b.b; });
   log_sandwich(log, rows);
   write_lower_bounds_csv(x.dir + "/lower_bounds.csv", rows);
-  j["design_replay"] = worstcase::replay_command(
-      design_settings, design.nonlinear->best.realisation, x.dir + "/worst-design");
-  j["seconds"] = seconds_since(t0);
+  j.design_replay = worstcase::replay_command(design_settings, design.nonlinear->best.realisation,
+                                              x.dir + "/worst-design");
+  j.seconds = seconds_since(t0);
   return j;
 }
 
