@@ -62,7 +62,8 @@ StudyConfig read_study_config(const std::string& path, const Overrides& all_over
   YAML::Node root = load_yaml_file(path);
   apply_overrides(root, overrides, path);
   const YamlMap top(root, path);
-  top.allow_only({"name", "scenario", "campaign", "linearize", "iqc", "lower_bounds", "monte_carlo", "claims", "paper"});
+  top.allow_only({"name", "scenario", "campaign", "linearize", "iqc", "lower_bounds", "monte_carlo",
+                  "claims", "paper"});
   StudyConfig c;
   c.file = path;
   std::ostringstream text;
@@ -82,8 +83,8 @@ StudyConfig read_study_config(const std::string& path, const Overrides& all_over
     c.grid_s = l.number_in("grid_s", 1e-3, 1.0, c.grid_s);
   }
   const YamlMap q = top.map("iqc");
-  q.allow_only({"threads", "design_bound", "bound_sweep", "horizons_s", "horizon_bound", "replay_bound",
-                "trajectory_cover", "parameter_cover"});
+  q.allow_only({"threads", "design_bound", "bound_sweep", "horizons_s", "horizon_bound",
+                "replay_bound", "trajectory_cover", "parameter_cover"});
   c.parameter_cover = q.flag("parameter_cover", c.parameter_cover);
   c.threads = q.integer("threads", 0);
   if (c.threads < 0 || c.threads > 1024)
@@ -96,7 +97,8 @@ StudyConfig read_study_config(const std::string& path, const Overrides& all_over
   c.sweep.stop = s.number_in("stop", c.sweep.start, 0.999);
   c.sweep.resolution = s.number_in("resolution", 1e-5, c.sweep.step, std::min(0.01, c.sweep.step));
   if ((c.sweep.stop - c.sweep.start) / c.sweep.step > 1000.0)
-    s.fail("step", s.text("step"), "at most 1000 analyses over [start, stop] (each is a full bound)");
+    s.fail("step", s.text("step"),
+           "at most 1000 analyses over [start, stop] (each is a full bound)");
   c.horizons_s = q.numbers("horizons_s");
   if (c.horizons_s.empty() || c.horizons_s.size() > 100)
     q.fail("horizons_s", std::to_string(c.horizons_s.size()) + " times",
@@ -124,7 +126,8 @@ StudyConfig read_study_config(const std::string& path, const Overrides& all_over
     c.lower_bounds = lb.flag("enabled", true);
     c.lower_other_bounds = lb.integer("other_bounds", c.lower_other_bounds);
     if (c.lower_other_bounds < 0 || c.lower_other_bounds > 50)
-      lb.fail("other_bounds", std::to_string(c.lower_other_bounds), "0 to 50 further b of the sweep");
+      lb.fail("other_bounds", std::to_string(c.lower_other_bounds),
+              "0 to 50 further b of the sweep");
     c.lower_nodes = lb.integer("nodes", c.lower_nodes);
     if (c.lower_nodes < 2 || c.lower_nodes > 2001)
       lb.fail("nodes", std::to_string(c.lower_nodes), "2 to 2001 nodes of the wind");
@@ -133,7 +136,8 @@ StudyConfig read_study_config(const std::string& path, const Overrides& all_over
       lb.fail("iterations", std::to_string(c.lower_iterations), "0 to 100 ascent iterations");
     c.lower_gust_grid = lb.integer("gust_grid", c.lower_gust_grid);
     if (c.lower_gust_grid < 2 || c.lower_gust_grid > 100)
-      lb.fail("gust_grid", std::to_string(c.lower_gust_grid), "2 to 100 gradients and starts of the 1-cos grid");
+      lb.fail("gust_grid", std::to_string(c.lower_gust_grid),
+              "2 to 100 gradients and starts of the 1-cos grid");
   }
   if (top.has("monte_carlo")) {
     const YamlMap m = top.map("monte_carlo");

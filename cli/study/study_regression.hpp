@@ -17,11 +17,11 @@ namespace hale::study {
 // resolution (0.01), and the Monte-Carlo statistics are deterministic (bit-identical for any
 // thread count), so only a few millimetres are allowed for platform differences.
 struct StudyTolerances {
-  double bound_relative = 1e-3;  // IQC bounds (m): |run - base| <= bound_relative * |base|
-  double b_absolute = 0.01;      // largest feasible b, impact b
-  double deviation_m = 0.002;    // Monte-Carlo quantiles and extremes of dh (m) ...
+  double bound_relative = 1e-3;       // IQC bounds (m): |run - base| <= bound_relative * |base|
+  double b_absolute = 0.01;           // largest feasible b, impact b
+  double deviation_m = 0.002;         // Monte-Carlo quantiles and extremes of dh (m) ...
   double deviation_relative = 0.005;  // ... or this fraction of |base|, whichever is larger
-  int failures = 0;  // more failed (or beyond-bound) runs than the baseline plus this fail
+  int failures = 0;         // more failed (or beyond-bound) runs than the baseline plus this fail
   bool worse_only = false;  // only a change for the worse fails (a signed one: growing magnitude)
 };
 
