@@ -3,6 +3,7 @@
 #include "common/error.hpp"
 #include "fcs/continuous_law.hpp"
 #include "linearize/analysis_loop.hpp"
+#include "linearize/mirror_lags.hpp"
 #include "linearize/structural_pruning.hpp"
 #include "linearize/trajectory.hpp"
 #include "sim/trim.hpp"
@@ -69,6 +70,7 @@ ElevatorMargins elevator_margins(const sim::Scenario& sc, const ElevatorMarginSe
     out.reason = out.plant.reason;
     return out;
   }
+  to_mirror_coordinates(out.plant, mirror_lags(*sc.aircraft, dyn.layout()));
   remove_round_off(out.plant);
   const fcs::ContinuousLaw law =
       fcs::continuous_law(*sc.laws, sc.mode, sc.climb_rate_ref_mps.has_value());
