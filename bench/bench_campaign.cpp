@@ -9,6 +9,7 @@
 #include <string>
 #include <sys/resource.h>
 
+#include "bench/scratch.hpp"
 #include "cli/takeoff_binding.hpp"
 #include "montecarlo/campaign.hpp"
 #include "montecarlo/command.hpp"
@@ -29,7 +30,7 @@ void BM_TakeoffCampaign(benchmark::State& state) {
   hale::mc::Campaign campaign = hale::mc::load_campaign(file, binding.nominal);
   hale::mc::record_data_files(campaign, binding);  // the fingerprint of `hale mc`
   campaign.runs = state.range(0);
-  const auto dir = std::filesystem::temp_directory_path() / "hale_bench_campaign";
+  const auto dir = hale::bench::scratch_dir("campaign");
   hale::mc::EngineOptions options;
   options.out_dir = dir.string();
   options.threads = static_cast<int>(state.range(1));

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "bench/scratch.hpp"
 #include "iqc/analysis.hpp"
 #include "iqc/example_system.hpp"
 #include "iqc/problem_file.hpp"
@@ -148,8 +149,7 @@ const hale::iqc::AnalysisProblem& takeoff_covered_problem() {
     s.parameters =
         hale::linearize::campaign_parameter_ranges(s.wind.campaign_file, sc.aircraft->uncertainty);
     const auto a = hale::linearize::analyse_takeoff(sc, s);
-    const std::string dir =
-        (std::filesystem::temp_directory_path() / "hale_bench_covered").string();
+    const std::string dir = hale::bench::scratch_dir("covered").string();
     hale::linearize::write_takeoff_analysis(a, s, dir);
     return hale::iqc::load_problem(dir + "/problem.yaml").problem;
   }();

@@ -8,6 +8,7 @@
 #include <map>
 #include <string>
 
+#include "bench/scratch.hpp"
 #include "common/error.hpp"
 #include "montecarlo/campaign.hpp"
 #include "montecarlo/engine.hpp"
@@ -45,7 +46,7 @@ void BM_EngineOverheadPerRun(benchmark::State& state) {
   hale::mc::Campaign campaign = hale::mc::load_campaign(
       std::string(HALE_SOURCE_DIR) + "/data/campaigns/takeoff.yaml", nominal);
   campaign.runs = state.range(0);
-  const auto dir = std::filesystem::temp_directory_path() / "hale_bench_montecarlo";
+  const auto dir = hale::bench::scratch_dir("montecarlo");
   hale::mc::EngineOptions options;
   options.out_dir = dir.string();
   options.threads = static_cast<int>(state.range(1));

@@ -8,6 +8,7 @@
 
 #include <filesystem>
 
+#include "bench/scratch.hpp"
 #include "cli/search_space.hpp"
 #include "iqc/problem_file.hpp"
 #include "linearize/takeoff_analysis.hpp"
@@ -26,8 +27,7 @@ const hale::iqc::AnalysisProblem& problem() {
     s.bound = 0.51;
     s.wind.campaign_file = path("data/campaigns/takeoff.yaml");
     const auto a = hale::linearize::analyse_takeoff(scenario, s);
-    const std::string dir =
-        (std::filesystem::temp_directory_path() / "hale_bench_worstcase").string();
+    const std::string dir = hale::bench::scratch_dir("worstcase").string();
     hale::linearize::write_takeoff_analysis(a, s, dir);
     return hale::iqc::load_problem(dir + "/problem.yaml").problem;
   }();

@@ -313,82 +313,107 @@ AnalysisResult interrupted(AnalysisResult out, std::chrono::steady_clock::time_p
   return out;
 }
 
-AnalysisResult analyse_once(const AnalysisProblem& p) {
-  const auto start = std::chrono::steady_clock::now();
-  AnalysisResult out;
-  if (interrupt_requested()) return interrupted(std::move(out), start, 0);
-  long solves = 0;
-  std::string gramian_failure;
-  out.nominal_gamma = nominal_lower_bound(p, solves, &gramian_failure);
-  if (!gramian_failure.empty())
-    out.warning = "the nominal gain could not be computed (Gramian: " + gramian_failure +
-                  "): nominal_gamma is 0 and the search has no lower bound";
-  const double lower = p.uncertainty.contains_zero() ? out.nominal_gamma : 0.0;
-  const double guess = std::max(out.nominal_gamma, 1e-12) * 2.0;
-
-  const LtvSystem H = extended_system(p);
-  const auto box = p.uncertainty.parameters();
-  std::atomic<long> member_solves{0};
-
-  // Lazy objective: feasibility at the parent's gamma first; a search only for winners. A trial
-  // must beat its parent by more than the search resolution (a value within it is a tie, and
-  // resolving it would only reproduce the parent's value). Members are explored with a looser
-  // Riccati tolerance; the final bound is re-verified at the problem's tolerance, so this only
-  // steers the search.
-  // The polish compares values to 1e-4 with solves at member_rel_tol; L-SHADE's members, compared
-  // to 1e-3, use the looser lshade_rel_tol (gamma* moves by about the tolerance, relative).
-  const RdeOptions final_rde = scaled_rde(p, H);
-  RdeOptions member_rde = final_rde;
-  member_rde.ode.rel_tol = std::max(p.settings.member_rel_tol, final_rde.ode.rel_tol);
-  member_rde.escape_ratio = std::min(p.settings.member_escape_ratio, final_rde.escape_ratio);
-  RdeOptions lshade_rde = member_rde;
-  lshade_rde.ode.rel_tol = std::max(p.settings.lshade_rel_tol, member_rde.ode.rel_tol);
-  const ExtendedSizes sz = sizes_of(p);
-  const BisectionOptions& search = p.settings.bisection;
+// What every gamma search of one analysis shares: the extended system and its channel sizes, the
+// lower end and first guess of the search, and the Riccati options of the final verification, the
+// polish and L-SHADE's members. Members are explored with looser tolerances; the final bound is
+// re-verified at the problem's tolerance, so they only steer the search. The polish compares
+// values to 1e-4 with solves at member_rel_tol; L-SHADE's members, compared to 1e-3, use the
+// looser lshade_rel_tol (gamma* moves by about the tolerance, relative).
+struct SearchContext {
+  SearchContext(const AnalysisProblem& problem, double lower_bound, double first_guess)
+      : p(problem),
+        H(extended_system(problem)),
+        sz(sizes_of(problem)),
+        lower(lower_bound),
+        guess(first_guess),
+        final_rde(scaled_rde(problem, H)) {
+    member_rde = final_rde;
+    member_rde.ode.rel_tol = std::max(p.settings.member_rel_tol, final_rde.ode.rel_tol);
+    member_rde.escape_ratio = std::min(p.settings.member_escape_ratio, final_rde.escape_ratio);
+    lshade_rde = member_rde;
+    lshade_rde.ode.rel_tol = std::max(p.settings.lshade_rel_tol, member_rde.ode.rel_tol);
+  }
+  const AnalysisProblem& p;
+  const LtvSystem H;
+  const ExtendedSizes sz;
+  const double lower;  // gamma* is at least this (the nominal gain when Delta = 0 is a member)
+  const double guess;
+  const RdeOptions final_rde;
+  RdeOptions member_rde;
+  RdeOptions lshade_rde;
+  std::atomic<long> member_solves{0};  // of L-SHADE and the polish
   // Set when the first member (evaluated alone, before any other) found no feasible gamma because
   // its solve reached riccati.max_steps: every other member would spend the same steps for the
   // same outcome, so they are skipped and the final search reports the reason. Set before the
   // parallel evaluations, so the result does not depend on the thread count.
   std::atomic<bool> step_limited{false};
-  const LazyObjective objective = [&](const std::vector<double>& theta, const LazyValue& parent) {
-    const double member_tol = search.rel_tol;
+
+  // A search from the lower end and the guess, with escape times measured from t0.
+  [[nodiscard]] SearchStart start() const {
+    SearchStart s;
+    s.lower = lower;
+    s.guess = guess;
+    s.t0_s = p.horizon.t0_s;
+    return s;
+  }
+  // The smallest feasible gamma of the multiplier M, solved with `rde`.
+  [[nodiscard]] BisectionResult search(const Eigen::MatrixXd& M, const SearchStart& from,
+                                       const BisectionOptions& options,
+                                       const RdeOptions& rde) const {
+    return search_gamma([&](double g) { return solve(M, g, rde); }, from, options);
+  }
+  [[nodiscard]] RdeResult solve(const Eigen::MatrixXd& M, double g, const RdeOptions& rde) const {
+    return solve_rde(H, sz, M, g, p.metric, p.horizon, rde);
+  }
+};
+
+// A member's value from a search: the gamma found, the margin slope for its children.
+LazyValue member_value(const BisectionResult& r, const LazyValue& parent) {
+  LazyValue v;
+  if (r.feasible) {
+    v.value = r.gamma;
+    v.beats = true;
+    v.aux = std::isfinite(r.margin_slope) ? r.margin_slope : parent.aux;
+  }
+  return v;
+}
+
+// L-SHADE's lazy objective: feasibility at the parent's gamma first, a search only for winners.
+// A trial must beat its parent by more than the search resolution (a value within it is a tie,
+// and resolving it would only reproduce the parent's value).
+LazyObjective member_objective(SearchContext& x) {
+  return [&x](const std::vector<double>& theta, const LazyValue& parent) {
+    const BisectionOptions& search = x.p.settings.bisection;
     LazyValue v;
-    if (step_limited.load()) return v;
-    const Eigen::MatrixXd M = p.uncertainty.matrix(theta);
-    auto test = [&](double g) { return solve_rde(H, sz, M, g, p.metric, p.horizon, lshade_rde); };
-    SearchStart from;
-    from.lower = lower;
-    from.guess = guess;
-    from.t0_s = p.horizon.t0_s;
+    if (x.step_limited.load()) return v;
+    const Eigen::MatrixXd M = x.p.uncertainty.matrix(theta);
+    SearchStart from = x.start();
     if (parent.beats) {
       // Beat the parent's value by the resolution; a parent without a feasible gamma (value
       // infinite) is beaten by a multiplier feasible at the top of the search range.
       const double g = std::isfinite(parent.value)
-                           ? parent.value * (1.0 - member_tol)
-                           : search.max_gamma_ratio * std::max(guess, lower);
-      if (!(g > lower)) return v;  // cannot beat the parent: the nominal gain is a lower bound
-      const RdeResult probe = test(g);
-      member_solves += 1;
+                           ? parent.value * (1.0 - search.rel_tol)
+                           : search.max_gamma_ratio * std::max(x.guess, x.lower);
+      if (!(g > x.lower)) return v;  // cannot beat the parent: the nominal gain is a lower bound
+      const RdeResult probe = x.solve(M, g, x.lshade_rde);
+      x.member_solves += 1;
       if (!probe.feasible()) return v;
       from.upper = g;
       from.upper_margin = probe.margin;
       from.slope_hint = parent.aux;
     }
-    const BisectionResult r = search_gamma(test, from, search);
-    member_solves += r.solves;
-    if (r.feasible) {
-      v.value = r.gamma;
-      v.beats = true;
-      v.aux = std::isfinite(r.margin_slope) ? r.margin_slope : parent.aux;
-    } else if (!parent.beats && r.last_infeasible.status == RdeStatus::kStepLimit) {
-      step_limited.store(true);
-    }
-    return v;
+    const BisectionResult r = x.search(M, from, search, x.lshade_rde);
+    x.member_solves += r.solves;
+    if (!r.feasible && !parent.beats && r.last_infeasible.status == RdeStatus::kStepLimit)
+      x.step_limited.store(true);
+    return member_value(r, parent);
   };
+}
 
-  // The first member is the seed (a neighbouring analysis' optimum) if there is one, then the
-  // centre of the box.
-  std::vector<double> best_theta = centre(box);
+// The first members: the seeds (neighbouring analyses' optima, clamped to the box), then the
+// centre of the box.
+std::vector<std::vector<double>> initial_members(const AnalysisProblem& p,
+                                                 const std::vector<ParameterSpec>& box) {
   std::vector<std::vector<double>> initial;
   for (auto seed : p.settings.seeds) {
     if (seed.size() != box.size()) continue;
@@ -396,123 +421,100 @@ AnalysisResult analyse_once(const AnalysisProblem& p) {
       seed[j] = std::clamp(seed[j], box[j].lower, box[j].upper);
     initial.push_back(seed);
   }
-  const bool seeded = !initial.empty();  // initial.front() is a seed
-  if (std::find(initial.begin(), initial.end(), best_theta) == initial.end())
-    initial.push_back(best_theta);
-  SearchStart final_start;
-  final_start.lower = lower;
-  final_start.guess = guess;
-  final_start.t0_s = p.horizon.t0_s;
-  if (!box.empty()) {
-    LshadeOptions lo = p.settings.optimizer;
-    if (!p.settings.seeds.empty()) lo.stall_generations = lo.seeded_stall_generations;
-    LshadeResult opt;
-    if (p.settings.seeded_polish_only && p.settings.polish && seeded) {
-      const LazyValue v = objective(initial.front(), LazyValue{});
-      opt.best_x = initial.front();
-      opt.best_value = v.beats ? v.value : std::numeric_limits<double>::infinity();
-      opt.best_aux = v.aux;
-      opt.evaluations = 1;
-    }
-    if (!std::isfinite(opt.best_value)) opt = lshade_minimize(objective, box, lo, initial);
-    out.optimizer_solves = member_solves.load();
-    if (p.settings.polish) {
-      // Compass search in the search coordinates (log scales: large relative changes) and in
-      // the coordinates in which M is linear (where gamma* is quasi-convex), at a finer search
-      // resolution.
-      BisectionOptions fine_members = p.settings.bisection;
-      fine_members.rel_tol = p.settings.polish_rel_tol;
-      PolishOptions po;
-      po.threads = p.settings.optimizer.threads;
-      po.rel_tol = p.settings.polish_rel_tol;
-      // Started from a seed that L-SHADE did not improve (a neighbouring optimum): smaller steps.
-      if (seeded && opt.best_x == initial.front()) po.initial_step *= 0.25;
-      PolishObjective pobj;
-      pobj.probe = [&](const std::vector<double>& theta, double level) {
-        const RdeResult r =
-            solve_rde(H, sz, p.uncertainty.matrix(theta), level, p.metric, p.horizon, member_rde);
-        member_solves += 1;
-        PolishProbe pr;
-        pr.feasible = r.feasible();
-        pr.margin = r.margin;
-        pr.score = std::isfinite(r.margin) ? r.margin : 0.0;
-        return pr;
-      };
-      pobj.resolve = [&](const std::vector<double>& theta, double level, const PolishProbe& pr,
-                         const LazyValue& parent) {
-        SearchStart from;
-        from.lower = lower;
-        from.guess = guess;
-        from.t0_s = p.horizon.t0_s;
-        from.upper = level;
-        from.upper_margin = pr.margin;
-        from.slope_hint = parent.aux;
-        const Eigen::MatrixXd M = p.uncertainty.matrix(theta);
-        const BisectionResult r = search_gamma(
-            [&](double g) { return solve_rde(H, sz, M, g, p.metric, p.horizon, member_rde); }, from,
-            fine_members);
-        member_solves += r.solves;
-        LazyValue v;
-        if (r.feasible) {
-          v.value = r.gamma;
-          v.beats = true;
-          v.aux = std::isfinite(r.margin_slope) ? r.margin_slope : parent.aux;
-        }
-        return v;
-      };
-      PolishCoordinates search_coords;
-      search_coords.to_linear = [&](const std::vector<double>& th, std::vector<double>& y,
-                                    std::vector<double>& scale) {
-        y = th;
-        scale.resize(box.size());
-        for (std::size_t j = 0; j < box.size(); ++j) scale[j] = 0.5 * (box[j].upper - box[j].lower);
-      };
-      search_coords.to_theta = [](const std::vector<double>& y, std::vector<double>& th) {
-        th = y;
-        return true;
-      };
-      PolishCoordinates linear_coords;
-      linear_coords.to_linear = [&](const std::vector<double>& th, std::vector<double>& y,
-                                    std::vector<double>& scale) {
-        p.uncertainty.linear_coordinates(th, y, scale);
-      };
-      linear_coords.to_theta = [&](const std::vector<double>& y, std::vector<double>& th) {
-        return p.uncertainty.theta_from_linear(y, th);
-      };
-      const LshadeResult pol = compass_polish(pobj, box, opt, po, {search_coords, linear_coords});
-      opt.best_x = pol.best_x;
-      opt.best_value = pol.best_value;
-      opt.best_aux = pol.best_aux;
-      out.polish_iterations = pol.generations;
-      out.polish_solves = member_solves.load() - out.optimizer_solves;
-    }
-    best_theta = opt.best_x;
-    out.optimizer_generations = opt.generations;
-    out.optimizer_evaluations = opt.evaluations;
-    if (interrupt_requested())
-      return interrupted(std::move(out), start, solves + member_solves.load());
-    if (std::isfinite(opt.best_value)) {
-      // Start at the member's value (verified at the looser tolerance), stepping up by 1 % if the
-      // tighter tolerance moves gamma* above it, with the member's margin slope as the model.
-      final_start.guess = opt.best_value;
-      final_start.growth = 1.01;
-      final_start.slope_hint = opt.best_aux;
-    }
-  }
+  const std::vector<double> middle = centre(box);
+  if (std::find(initial.begin(), initial.end(), middle) == initial.end()) initial.push_back(middle);
+  return initial;
+}
 
-  // Final refinement of the best multiplier to the final tolerance.
+// The global search: L-SHADE from the initial members, or, with seeded_polish_only and a seed,
+// the seed alone (L-SHADE only if the seed has no feasible gamma).
+LshadeResult global_search(SearchContext& x, const std::vector<ParameterSpec>& box,
+                           const std::vector<std::vector<double>>& initial, bool seeded) {
+  const AnalysisSettings& s = x.p.settings;
+  const LazyObjective objective = member_objective(x);
+  LshadeResult opt;
+  if (s.seeded_polish_only && s.polish && seeded) {
+    const LazyValue v = objective(initial.front(), LazyValue{});
+    opt.best_x = initial.front();
+    opt.best_value = v.beats ? v.value : std::numeric_limits<double>::infinity();
+    opt.best_aux = v.aux;
+    opt.evaluations = 1;
+  }
+  if (std::isfinite(opt.best_value)) return opt;
+  LshadeOptions lo = s.optimizer;
+  if (!s.seeds.empty()) lo.stall_generations = lo.seeded_stall_generations;
+  return lshade_minimize(objective, box, lo, initial);
+}
+
+// Compass search from the global search's best point, in the search coordinates (log scales:
+// large relative changes) and in the coordinates in which M is linear (where gamma* is
+// quasi-convex), at a finer search resolution. `from_seed`: the start is a seed L-SHADE did not
+// improve (a neighbouring optimum), so the steps start smaller.
+LshadeResult polish(SearchContext& x, const std::vector<ParameterSpec>& box,
+                    const LshadeResult& opt, bool from_seed) {
+  const AnalysisSettings& s = x.p.settings;
+  BisectionOptions fine_members = s.bisection;
+  fine_members.rel_tol = s.polish_rel_tol;
+  PolishOptions po;
+  po.threads = s.optimizer.threads;
+  po.rel_tol = s.polish_rel_tol;
+  if (from_seed) po.initial_step *= 0.25;
+  PolishObjective pobj;
+  pobj.probe = [&](const std::vector<double>& theta, double level) {
+    const RdeResult r = x.solve(x.p.uncertainty.matrix(theta), level, x.member_rde);
+    x.member_solves += 1;
+    PolishProbe pr;
+    pr.feasible = r.feasible();
+    pr.margin = r.margin;
+    pr.score = std::isfinite(r.margin) ? r.margin : 0.0;
+    return pr;
+  };
+  pobj.resolve = [&](const std::vector<double>& theta, double level, const PolishProbe& pr,
+                     const LazyValue& parent) {
+    SearchStart from = x.start();
+    from.upper = level;
+    from.upper_margin = pr.margin;
+    from.slope_hint = parent.aux;
+    const BisectionResult r =
+        x.search(x.p.uncertainty.matrix(theta), from, fine_members, x.member_rde);
+    x.member_solves += r.solves;
+    return member_value(r, parent);
+  };
+  PolishCoordinates search_coords;
+  search_coords.to_linear = [&](const std::vector<double>& th, std::vector<double>& y,
+                                std::vector<double>& scale) {
+    y = th;
+    scale.resize(box.size());
+    for (std::size_t j = 0; j < box.size(); ++j) scale[j] = 0.5 * (box[j].upper - box[j].lower);
+  };
+  search_coords.to_theta = [](const std::vector<double>& y, std::vector<double>& th) {
+    th = y;
+    return true;
+  };
+  PolishCoordinates linear_coords;
+  linear_coords.to_linear = [&](const std::vector<double>& th, std::vector<double>& y,
+                                std::vector<double>& scale) {
+    x.p.uncertainty.linear_coordinates(th, y, scale);
+  };
+  linear_coords.to_theta = [&](const std::vector<double>& y, std::vector<double>& th) {
+    return x.p.uncertainty.theta_from_linear(y, th);
+  };
+  return compass_polish(pobj, box, opt, po, {search_coords, linear_coords});
+}
+
+// The final refinement of one multiplier to the final tolerance, into `out` (gamma, bound,
+// multiplier, the reason when infeasible); `solves` so far are added to its count.
+void verify_best(const SearchContext& x, const std::vector<double>& theta, const SearchStart& from,
+                 long solves, AnalysisResult& out) {
+  const AnalysisProblem& p = x.p;
   BisectionOptions fine = p.settings.bisection;
   fine.rel_tol = p.settings.final_rel_tol;
-  const Eigen::MatrixXd M_best = p.uncertainty.matrix(best_theta);
-  const BisectionResult final_r = search_gamma(
-      [&](double g) { return solve_rde(H, sz, M_best, g, p.metric, p.horizon, final_rde); },
-      final_start, fine);
+  const BisectionResult final_r = x.search(p.uncertainty.matrix(theta), from, fine, x.final_rde);
   out.bisection_iterations = final_r.solves;
-  solves += member_solves.load() + final_r.solves;
-  out.riccati_solves = solves;
+  out.riccati_solves = solves + final_r.solves;
   out.stats = final_r.stats;
-  out.theta = best_theta;
-  out.multiplier = p.uncertainty.describe(best_theta);
+  out.theta = theta;
+  out.multiplier = p.uncertainty.describe(theta);
   out.feasible = final_r.feasible;
   out.gamma_lower = final_r.gamma_lower;
   if (final_r.feasible) {
@@ -539,6 +541,57 @@ AnalysisResult analyse_once(const AnalysisProblem& p) {
       out.reason += s.str();
     }
   }
+}
+
+// The nominal gain into out.nominal_gamma (a warning if the Gramian fails); the search's lower
+// end (the nominal gain when Delta = 0 is a member of the set).
+double nominal_start(const AnalysisProblem& p, long& solves, AnalysisResult& out) {
+  std::string gramian_failure;
+  out.nominal_gamma = nominal_lower_bound(p, solves, &gramian_failure);
+  if (!gramian_failure.empty())
+    out.warning = "the nominal gain could not be computed (Gramian: " + gramian_failure +
+                  "): nominal_gamma is 0 and the search has no lower bound";
+  return p.uncertainty.contains_zero() ? out.nominal_gamma : 0.0;
+}
+
+AnalysisResult analyse_once(const AnalysisProblem& p) {
+  const auto start = std::chrono::steady_clock::now();
+  AnalysisResult out;
+  if (interrupt_requested()) return interrupted(std::move(out), start, 0);
+  long solves = 0;
+  const double lower = nominal_start(p, solves, out);
+  SearchContext x(p, lower, std::max(out.nominal_gamma, 1e-12) * 2.0);
+  const auto box = p.uncertainty.parameters();
+  std::vector<double> best_theta = centre(box);
+  SearchStart final_start = x.start();
+  if (!box.empty()) {
+    const std::vector<std::vector<double>> initial = initial_members(p, box);
+    const bool seeded = std::any_of(p.settings.seeds.begin(), p.settings.seeds.end(),
+                                    [&](const auto& s) { return s.size() == box.size(); });
+    LshadeResult opt = global_search(x, box, initial, seeded);
+    out.optimizer_solves = x.member_solves.load();
+    if (p.settings.polish) {
+      const LshadeResult pol = polish(x, box, opt, seeded && opt.best_x == initial.front());
+      opt.best_x = pol.best_x;
+      opt.best_value = pol.best_value;
+      opt.best_aux = pol.best_aux;
+      out.polish_iterations = pol.generations;
+      out.polish_solves = x.member_solves.load() - out.optimizer_solves;
+    }
+    best_theta = opt.best_x;
+    out.optimizer_generations = opt.generations;
+    out.optimizer_evaluations = opt.evaluations;
+    if (interrupt_requested())
+      return interrupted(std::move(out), start, solves + x.member_solves.load());
+    if (std::isfinite(opt.best_value)) {
+      // Start at the member's value (verified at the looser tolerance), stepping up by 1 % if the
+      // tighter tolerance moves gamma* above it, with the member's margin slope as the model.
+      final_start.guess = opt.best_value;
+      final_start.growth = 1.01;
+      final_start.slope_hint = opt.best_aux;
+    }
+  }
+  verify_best(x, best_theta, final_start, solves + x.member_solves.load(), out);
   out.seconds = seconds_since(start);
   return out;
 }
@@ -574,20 +627,31 @@ std::vector<AnalysisResult> warm_chain(const std::vector<AnalysisProblem>& probl
 
 BisectionResult verify_multiplier(const AnalysisProblem& p, const std::vector<double>& theta,
                                   double guess) {
-  const LtvSystem H = extended_system(p);
-  const Eigen::MatrixXd M = p.uncertainty.matrix(theta);
-  const ExtendedSizes sz = sizes_of(p);
-  SearchStart start;
   long solves = 0;
-  start.lower = p.uncertainty.contains_zero() ? nominal_lower_bound(p, solves) : 0.0;
-  start.guess = guess;
-  start.growth = 1.01;
-  start.t0_s = p.horizon.t0_s;
+  const SearchContext x(p, p.uncertainty.contains_zero() ? nominal_lower_bound(p, solves) : 0.0,
+                        guess);
+  SearchStart from = x.start();
+  from.growth = 1.01;
   BisectionOptions fine = p.settings.bisection;
   fine.rel_tol = p.settings.final_rel_tol;
-  const RdeOptions rde = scaled_rde(p, H);
-  return search_gamma([&](double g) { return solve_rde(H, sz, M, g, p.metric, p.horizon, rde); },
-                      start, fine);
+  return x.search(p.uncertainty.matrix(theta), from, fine, x.final_rde);
+}
+
+AnalysisResult analyse_multiplier(const AnalysisProblem& p, const std::vector<double>& theta,
+                                  double guess) {
+  const auto start = std::chrono::steady_clock::now();
+  AnalysisResult out;
+  if (interrupt_requested()) return interrupted(std::move(out), start, 0);
+  HALE_DEMAND(theta.size() == p.uncertainty.parameters().size(),
+              "a multiplier with one value per search coordinate");
+  long solves = 0;
+  const double lower = nominal_start(p, solves, out);
+  const SearchContext x(p, lower, guess);
+  SearchStart from = x.start();
+  from.growth = 1.01;
+  verify_best(x, theta, from, solves, out);
+  out.seconds = seconds_since(start);
+  return out;
 }
 
 std::vector<AnalysisResult> sweep_bound(const AnalysisProblem& base,

@@ -123,6 +123,12 @@ BisectionResult gain_for_multiplier(const AnalysisProblem& problem, const LtvSys
                                     const BisectionOptions& options, const RdeOptions& rde,
                                     double upper_known = 0.0);
 
+// The analysis of one fixed multiplier (theta in search coordinates), without a search over
+// multipliers: the smallest gamma verified at the final tolerance, searched from `guess` (upward
+// in steps of 1 % if it is infeasible), with the nominal gain. Any feasible multiplier gives a
+// guaranteed bound; e.g. a neighbouring problem's optimum, whose bound here is close to optimal.
+AnalysisResult analyse_multiplier(const AnalysisProblem& problem, const std::vector<double>& theta,
+                                  double guess);
 // The smallest gamma verified at the final tolerance for one multiplier, searched from `guess`
 // (upward in steps of 1 % if it is infeasible).
 BisectionResult verify_multiplier(const AnalysisProblem& problem, const std::vector<double>& theta,

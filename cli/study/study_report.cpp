@@ -460,7 +460,11 @@ void write_report(const StudyConfig& c, const StudyResults& done, const json& cl
         << ". At the grid values the cover is a guarantee (of the linear analysis); between them "
            "it rests on that "
            "tolerance: the bound of a trajectory between two grid values is taken to lie within it "
-           "of theirs.\n\n"
+           "of theirs. Each grid trajectory's bounds are first those of a neighbouring "
+           "trajectory's "
+           "multipliers at the same horizon, verified about it (a few Riccati solves each); at "
+           "every horizon the largest is then optimised until the largest is an optimised one "
+           "(marked *), so the largest bound is what optimising every trajectory would give.\n\n"
         << "| T after release [s] |";
       for (const CoveredTrajectory& t : cover.trajectories) r << " " << num(t.value, 5) << " [m] |";
       r << " largest [m] |\n|---|";
@@ -469,7 +473,7 @@ void write_report(const StudyConfig& c, const StudyResults& done, const json& cl
       for (std::size_t i = 0; i < cover.records.size(); ++i) {
         r << "| " << num(cover.records[i].horizon_s) << " |";
         for (const CoveredTrajectory& t : cover.trajectories)
-          r << " " << num(t.bounds_m[i]) << " |";
+          r << " " << num(t.bounds_m[i]) << (t.records[i].optimised ? "*" : "") << " |";
         r << " " << num(cover.records[i].bound_m) << " |\n";
       }
     }

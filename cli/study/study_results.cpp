@@ -114,6 +114,7 @@ void to_json(json& j, const BoundRecord& r) {
   j["gain_margin_db"] = r.gain_margin_db;
   j["phase_margin_deg"] = r.phase_margin_deg;
   put_if(j, "horizon_s", r.horizon_s);
+  j["optimised"] = r.optimised;
 }
 
 void from_json(const json& j, BoundRecord& r) {
@@ -132,6 +133,7 @@ void from_json(const json& j, BoundRecord& r) {
   r.gain_margin_db = number(j, "gain_margin_db");
   r.phase_margin_deg = number(j, "phase_margin_deg");
   r.horizon_s = number_if(j, "horizon_s");
+  r.optimised = j.at("optimised").get<bool>();
 }
 
 void to_json(json& j, const PaperWindScaling& r) {

@@ -74,6 +74,9 @@ struct BoundRecord {
   double gain_margin_db = 0.0;
   double phase_margin_deg = 0.0;
   std::optional<double> horizon_s;  // T after release, in the bounds over horizons only
+  // false: the bound of a neighbouring problem's multiplier (theta), verified but not optimised
+  // (the envelope's grid trajectories where they do not decide the envelope).
+  bool optimised = true;
 };
 
 // The design bound with the paper's wind scaling: gamma times the Eq. 17 energy.

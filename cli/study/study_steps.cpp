@@ -25,6 +25,7 @@
 #include "iqc/analysis.hpp"
 #include "iqc/problem_file.hpp"
 #include "linearize/takeoff_analysis.hpp"
+#include "linearize/wind_scaling.hpp"
 #include "models/wind_series.hpp"
 #include "montecarlo/campaign.hpp"
 #include "montecarlo/command.hpp"
@@ -124,16 +125,8 @@ StudyProblems load_problems(const StepContext& x) {
 // A multiplier (search coordinates) that starts an analysis, or none.
 using Seed = std::optional<std::vector<double>>;
 
-// One robust bound at b (and final time tf_s if given).
-BoundRecord bound_record_quiet(iqc::AnalysisProblem p, double b, double tf_s, std::string& line,
-                               const Seed& seed = std::nullopt) {
-  p.uncertainty.set_bound(b);
-  if (seed && !seed->empty()) p.settings.seeds.insert(p.settings.seeds.begin(), *seed);
-  if (tf_s > 0.0) {
-    p.horizon.tf_s = tf_s;
-    iqc::validate_horizon(p, "horizons_s");
-  }
-  const iqc::AnalysisResult r = iqc::analyse(p);
+// The record of an analysis at b.
+BoundRecord record_of(const iqc::AnalysisResult& r, const iqc::AnalysisProblem& p, double b) {
   BoundRecord j;
   j.b = b;
   j.final_time_s = p.horizon.tf_s;
@@ -149,11 +142,35 @@ BoundRecord bound_record_quiet(iqc::AnalysisProblem p, double b, double tf_s, st
   j.seconds = r.seconds;
   j.gain_margin_db = disk_gain_margin_db(b);
   j.phase_margin_deg = disk_phase_margin_deg(b);
+  return j;
+}
+
+std::string record_line(const BoundRecord& j) {
   std::ostringstream l;
-  l << "    b = " << b << ", T = " << p.horizon.tf_s << " s: "
-    << (r.feasible ? "bound " + std::to_string(r.bound) + " m" : "infeasible (" + r.reason + ")")
-    << " (" << r.seconds << " s)\n";
-  line = l.str();
+  l << "    b = " << j.b << ", T = " << j.final_time_s << " s: "
+    << (j.feasible ? "bound " + std::to_string(j.bound_m.value_or(std::nan(""))) + " m"
+                   : "infeasible (" + j.reason + ")")
+    << (j.optimised ? "" : ", the neighbour's multiplier") << " (" << j.seconds << " s)\n";
+  return l.str();
+}
+
+// The problem at bound b and final time tf_s (if given).
+iqc::AnalysisProblem at(iqc::AnalysisProblem p, double b, double tf_s) {
+  p.uncertainty.set_bound(b);
+  if (tf_s > 0.0) {
+    p.horizon.tf_s = tf_s;
+    iqc::validate_horizon(p, "horizons_s");
+  }
+  return p;
+}
+
+// One robust bound at b (and final time tf_s if given).
+BoundRecord bound_record_quiet(const iqc::AnalysisProblem& problem, double b, double tf_s,
+                               std::string& line, const Seed& seed = std::nullopt) {
+  iqc::AnalysisProblem p = at(problem, b, tf_s);
+  if (seed && !seed->empty()) p.settings.seeds.insert(p.settings.seeds.begin(), *seed);
+  BoundRecord j = record_of(iqc::analyse(p), p, b);
+  line = record_line(j);
   return j;
 }
 
@@ -163,6 +180,41 @@ BoundRecord bound_record(const iqc::AnalysisProblem& p, double b, std::ostream& 
   BoundRecord j = bound_record_quiet(p, b, tf_s, line, seed);
   log << line << std::flush;
   return j;
+}
+
+// The bound at b and final time tf_s of the multiplier of `seed` (a neighbouring problem's
+// record), verified at the final tolerance without a search over multipliers: a guaranteed bound,
+// not optimised. Without a feasible seed: no bound (infeasible, not optimised).
+BoundRecord verified_record(const iqc::AnalysisProblem& problem, double b, double tf_s,
+                            const BoundRecord& seed) {
+  const iqc::AnalysisProblem p = at(problem, b, tf_s);
+  BoundRecord j;
+  if (seed.feasible && seed.theta && seed.gamma) {
+    j = record_of(iqc::analyse_multiplier(p, *seed.theta, *seed.gamma), p, b);
+  } else {
+    j = record_of(iqc::AnalysisResult{}, p, b);
+    j.reason = "no neighbouring multiplier";
+  }
+  j.optimised = false;
+  return j;
+}
+
+// f(i) for every i in [0, n) on up to `workers` OpenMP threads, dynamically scheduled (so each f
+// must not depend on the others' order); the first exception thrown is rethrown after the loop.
+template <class F>
+void parallel_for(long n, int workers, const F& f) {
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1L, std::min <long>(workers, n)))
+  for (long i = 0; i < n; ++i) {
+    try {
+      f(static_cast<std::size_t>(i));
+    } catch (...) {  // an exception must not leave the parallel region
+      const std::lock_guard lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
 }
 
 // Independent bounds (b, final time) computed concurrently (OpenMP), one single-threaded
@@ -185,22 +237,12 @@ std::vector<BoundRecord> bound_records(const iqc::AnalysisProblem& p,
   iqc::AnalysisProblem single = p;
   single.settings.optimizer.threads = 1;
   std::mutex log_mutex;
-  std::exception_ptr failure;
-  const auto n = static_cast<long>(cases.size());
-#pragma omp parallel for schedule(dynamic, 1) num_threads(std::min <long>(workers, n))
-  for (long i = 0; i < n; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    try {
-      std::string line;
-      out[k] = bound_record_quiet(single, cases[k].first, cases[k].second, line, seed_of(k));
-      const std::lock_guard lock(log_mutex);
-      log << line << std::flush;
-    } catch (...) {  // an exception must not leave the parallel region
-      const std::lock_guard lock(log_mutex);
-      if (!failure) failure = std::current_exception();
-    }
-  }
-  if (failure) std::rethrow_exception(failure);
+  parallel_for(static_cast<long>(cases.size()), workers, [&](std::size_t k) {
+    std::string line;
+    out[k] = bound_record_quiet(single, cases[k].first, cases[k].second, line, seed_of(k));
+    const std::lock_guard lock(log_mutex);
+    log << line << std::flush;
+  });
   return out;
 }
 
@@ -387,21 +429,6 @@ BoundsResult step_bounds(const StudyConfig& c, const StepContext& x) {
   return j;
 }
 
-// Bounds at c.horizon_bound for the final times release + T of the study.
-// `seeds`: the records of a neighbouring problem at the same horizons, whose multipliers start
-// these analyses (they then stop once they stall, docs/iqc.md).
-std::vector<BoundRecord> horizon_records(const StudyConfig& c, const StepContext& x,
-                                         const iqc::AnalysisProblem& p,
-                                         const std::vector<BoundRecord>& seeds = {}) {
-  std::vector<std::pair<double, double>> cases;
-  for (double T : c.horizons_s) cases.emplace_back(c.horizon_bound, p.horizon.t0_s + T);
-  std::vector<Seed> seed_list;
-  for (const BoundRecord& r : seeds) seed_list.push_back(r.theta);
-  std::vector<BoundRecord> records = bound_records(p, cases, worker_count(x), *x.log, seed_list);
-  for (std::size_t i = 0; i < records.size(); ++i) records[i].horizon_s = c.horizons_s[i];
-  return records;
-}
-
 // The range [low, high] of the value the campaign disperses under `key`, and its nominal; false if
 // it does not disperse it. An unbounded dispersion cannot be covered (InputError).
 struct DispersedValue {
@@ -557,30 +584,157 @@ std::vector<BoundRecord> chained_horizon_records(const StudyConfig& c, const Ste
   return found;
 }
 
+// A trajectory of the envelope's grid: its analysis problem (the envelope's set) and its bounds
+// over the horizons.
+struct GridTrajectory {
+  iqc::AnalysisProblem problem;
+  std::vector<BoundRecord> records;
+};
+using TrajectoryGrid = std::map<double, GridTrajectory>;
+
 // The bounds over the horizons about the trajectory at `value` of the covered key, as the
-// linearisation step makes them, seeded with a neighbour's multipliers; written to `dir`.
-std::vector<BoundRecord> trajectory_records(const StudyConfig& c, const StepContext& x,
-                                            const std::string& key, double value,
-                                            const std::vector<BoundRecord>& seeds,
-                                            const std::string& dir, std::string& failure) {
+// linearisation step makes them (written to `dir`), each the bound of the multiplier of `seeds`
+// (a neighbour's records at the same horizons) verified, not optimised (optimise_envelope).
+// The wind's set is the campaign's (`wind`, made about the nominal scenario): a campaign dispersed
+// about the trajectory's value instead would reach beyond the campaign's range (its lowest
+// airspeed one dispersion below the grid's lowest, and so a larger wind norm).
+GridTrajectory grid_trajectory(const StudyConfig& c, const StepContext& x, const std::string& key,
+                               double value, const linearize::WindScaling& wind,
+                               const std::vector<BoundRecord>& seeds, const std::string& dir,
+                               std::string& failure) {
   *x.log << "    trajectory at " << key << " = " << value << ":\n" << std::flush;
   const sim::Scenario sc =
       sim::load_scenario(c.scenario_file, with_model(c, {{key, number_text(value)}}));
-  const linearize::TakeoffAnalysisSettings s = analysis_settings(c, sc, c.horizon_bound);
+  linearize::TakeoffAnalysisSettings s = analysis_settings(c, sc, c.horizon_bound);
+  s.wind.energy_m3ps2 = wind.energy_m3ps2;
+  s.wind.airspeed_mps = wind.airspeed_mps;
   const linearize::TakeoffAnalysis a = linearize::analyse_takeoff(sc, s);
   if (!a.ok) {
     failure = "linearisation at " + key + " = " + number_text(value) + ": " + a.reason;
     return {};
   }
   linearize::write_takeoff_analysis(a, s, dir);
-  return horizon_records(c, x, envelope_problem(load_problems_from(dir + "/problem.yaml", x)),
-                         seeds);
+  GridTrajectory t{envelope_problem(load_problems_from(dir + "/problem.yaml", x)), {}};
+  t.records.resize(c.horizons_s.size());
+  parallel_for(static_cast<long>(c.horizons_s.size()), worker_count(x), [&](std::size_t i) {
+    t.records[i] = verified_record(t.problem, c.horizon_bound,
+                                   t.problem.horizon.t0_s + c.horizons_s[i], seeds.at(i));
+    t.records[i].horizon_s = c.horizons_s[i];
+  });
+  for (const BoundRecord& r : t.records) *x.log << record_line(r);
+  return t;
+}
+
+// A bound's value for the envelope's choice: infinite where there is none.
+double bound_or_infinity(const BoundRecord& r) {
+  return r.feasible ? r.bound_m.value_or(std::nan("")) : std::numeric_limits<double>::infinity();
+}
+
+// Optimises the grid's bounds where they decide the envelope: at each horizon, the trajectory with
+// the largest bound is optimised (a seeded polish from the multiplier of the nearest optimised
+// trajectory) until the largest bound is an optimised one. An optimised bound is at most the
+// verified one it replaces (the smaller of the two is kept), so the envelope is the largest
+// optimised bound, as if every trajectory had been optimised, with a fraction of the solves: a
+// neighbour's multiplier is within about 1 % of a trajectory's optimum (docs/study.md). The
+// horizons are independent, one single-threaded analysis per worker.
+void optimise_envelope(const StudyConfig& c, const StepContext& x, TrajectoryGrid& grid) {
+  std::mutex log_mutex;
+  parallel_for(static_cast<long>(c.horizons_s.size()), worker_count(x), [&](std::size_t i) {
+    for (;;) {
+      auto top = grid.begin();
+      for (auto it = grid.begin(); it != grid.end(); ++it)
+        if (bound_or_infinity(it->second.records[i]) > bound_or_infinity(top->second.records[i]))
+          top = it;
+      BoundRecord& r = top->second.records[i];
+      if (r.optimised) return;  // an optimised largest bound (or an infeasible optimised one)
+      Seed seed = r.theta;
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const auto& [value, t] : grid) {
+        const BoundRecord& n = t.records[i];
+        if (n.optimised && n.feasible && std::abs(value - top->first) < nearest) {
+          nearest = std::abs(value - top->first);
+          seed = n.theta;
+        }
+      }
+      iqc::AnalysisProblem single = top->second.problem;
+      single.settings.optimizer.threads = 1;
+      std::string line;
+      BoundRecord o = bound_record_quiet(single, c.horizon_bound, r.final_time_s, line, seed);
+      o.horizon_s = r.horizon_s;
+      o.riccati_solves += r.riccati_solves;
+      o.seconds += r.seconds;
+      if (r.feasible && !(o.feasible && *o.bound_m < *r.bound_m)) {
+        // The neighbour's multiplier stays the better one: keep it, now as the optimum found.
+        const BoundRecord verified = r;
+        o.feasible = true;
+        o.gamma = verified.gamma;
+        o.bound_m = verified.bound_m;
+        o.theta = verified.theta;
+        o.reason.clear();
+      }
+      r = o;
+      const std::lock_guard lock(log_mutex);
+      *x.log << "    envelope at T = " << c.horizons_s[i] << " s, optimised the trajectory at "
+             << top->first << ":\n"
+             << line << std::flush;
+    }
+  });
+}
+
+// Where neighbouring grid trajectories' bounds differ by more than the tolerance: the intervals
+// to split (midpoint, the left neighbour's records as seeds) and those too narrow to split (an
+// interval as narrow as an even grid of grid_points values would be: a difference that remains
+// there is a jump of the bound with the value, which refinement does not remove; it is reported).
+struct GridDifferences {
+  double largest = 0.0;
+  std::vector<std::pair<double, std::vector<BoundRecord>>> split;
+  std::vector<UnresolvedInterval> unresolved;
+};
+GridDifferences grid_differences(const StudyConfig& c, const TrajectoryGrid& grid,
+                                 double min_width) {
+  GridDifferences out;
+  for (auto it = grid.begin(); std::next(it) != grid.end(); ++it) {
+    const auto next = std::next(it);
+    const double d = neighbour_difference(it->second.records, next->second.records);
+    out.largest = std::max(out.largest, d);
+    if (d <= c.trajectory_tolerance) continue;
+    if (next->first - it->first > min_width) {
+      out.split.emplace_back(0.5 * (it->first + next->first), it->second.records);
+    } else {
+      out.unresolved.push_back({it->first, next->first, d});
+    }
+  }
+  return out;
+}
+
+// The largest bound of each horizon over the grid (the envelope), with the solves and seconds
+// of every trajectory's analyses.
+std::vector<BoundRecord> largest_bounds(const TrajectoryGrid& grid, double nominal) {
+  std::vector<BoundRecord> combined = grid.at(nominal).records;
+  for (const auto& [value, t] : grid) {
+    if (value == nominal) continue;
+    for (std::size_t i = 0; i < t.records.size(); ++i) {
+      BoundRecord& m = combined[i];
+      const BoundRecord& r = t.records[i];
+      m.gamma.reset();  // a largest bound over problems, not one problem's gain
+      m.riccati_solves += r.riccati_solves;
+      m.seconds += r.seconds;
+      if (!r.feasible) {
+        m.feasible = false;
+        m.bound_m.reset();
+      } else if (m.feasible) {
+        m.bound_m = std::max(m.bound_m.value_or(std::nan("")), r.bound_m.value_or(std::nan("")));
+      }
+    }
+  }
+  return combined;
 }
 
 // The envelope's cover of a dispersed trajectory value (c.trajectory_cover): the bounds over the
 // horizons about the trajectories of a grid of its values, refined until neighbouring
 // bounds differ by less than the tolerance, and the trajectory term.
 TrajectoryCover trajectory_cover(const StudyConfig& c, const StepContext& x,
+                                 const iqc::AnalysisProblem& nominal_problem,
                                  const std::vector<BoundRecord>& nominal_records) {
   TrajectoryCover cover;
   cover.key = c.trajectory_cover;
@@ -601,76 +755,49 @@ TrajectoryCover trajectory_cover(const StudyConfig& c, const StepContext& x,
   }
   // The grid: the nominal trajectory (its records given), both ends, then midpoints of every
   // interval whose ends' bounds differ by more than the tolerance, until none does or the grid
-  // has grid_points values.
-  std::map<double, std::vector<BoundRecord>> grid = {{range.nominal, nominal_records}};
+  // has grid_points values. The refinement compares the verified neighbour multipliers' bounds
+  // (a few solves each); the envelope's decisive ones are optimised once the grid stands.
+  TrajectoryGrid grid = {{range.nominal, {nominal_problem, nominal_records}}};
+  const linearize::WindScaling wind =
+      linearize::wind_scaling(sc, analysis_settings(c, sc, c.horizon_bound).wind);
   const auto add = [&](double value, const std::vector<BoundRecord>& seeds) {
     std::string failure;
-    std::vector<BoundRecord> records = trajectory_records(
-        c, x, key, value, seeds, x.dir + "/trajectory_" + number_text(value), failure);
+    GridTrajectory t = grid_trajectory(c, x, key, value, wind, seeds,
+                                       x.dir + "/trajectory_" + number_text(value), failure);
     if (!failure.empty()) {
       cover.ok = false;
       cover.reason = failure;
       return false;
     }
-    grid[value] = records;
+    grid[value] = std::move(t);
     return true;
   };
   for (double end : {range.low, range.high})
     if (!grid.contains(end) && !add(end, nominal_records)) return cover;
-  // An interval as narrow as an even grid of grid_points values would be is not split again: a
-  // difference that remains there is a jump of the bound with the value, which refinement does not
-  // remove (it is reported).
   const double min_width = (range.high - range.low) / (c.trajectory_grid_points - 1) * (1.0 + 1e-9);
-  double largest = 0.0;
-  std::vector<UnresolvedInterval> unresolved;
-  for (;;) {
-    std::vector<std::pair<double, const std::vector<BoundRecord>*>> split;  // midpoint, seeds
-    largest = 0.0;
-    unresolved.clear();
-    for (auto it = grid.begin(); std::next(it) != grid.end(); ++it) {
-      const auto next = std::next(it);
-      const double d = neighbour_difference(it->second, next->second);
-      largest = std::max(largest, d);
-      if (d <= c.trajectory_tolerance) continue;
-      if (next->first - it->first > min_width) {
-        split.emplace_back(0.5 * (it->first + next->first), &it->second);
-      } else {
-        unresolved.push_back({it->first, next->first, d});
-      }
-    }
-    if (split.empty() || grid.size() >= static_cast<std::size_t>(c.trajectory_grid_points)) break;
-    for (const auto& [mid, seeds] : split) {
-      if (grid.size() >= static_cast<std::size_t>(c.trajectory_grid_points)) break;
-      const std::vector<BoundRecord> seed_records = *seeds;  // copied: add() changes the map
-      if (!add(mid, seed_records)) return cover;
+  const auto full = [&] {
+    return grid.size() >= static_cast<std::size_t>(c.trajectory_grid_points);
+  };
+  for (GridDifferences d = grid_differences(c, grid, min_width); !d.split.empty() && !full();
+       d = grid_differences(c, grid, min_width)) {
+    for (const auto& [mid, seeds] : d.split) {
+      if (full()) break;
+      if (!add(mid, seeds)) return cover;
     }
   }
-  std::vector<BoundRecord> combined = nominal_records;  // the largest bound of each horizon
-  for (const auto& [value, records] : grid) {
-    for (std::size_t i = 0; i < records.size(); ++i) {
-      BoundRecord& m = combined[i];
-      if (value == range.nominal) continue;
-      m.gamma.reset();  // a largest bound over problems, not one problem's gain
-      m.riccati_solves += records[i].riccati_solves;
-      m.seconds += records[i].seconds;
-      if (!records[i].feasible) {
-        m.feasible = false;
-        m.bound_m.reset();
-      } else if (m.feasible) {
-        m.bound_m =
-            std::max(m.bound_m.value_or(std::nan("")), records[i].bound_m.value_or(std::nan("")));
-      }
-    }
-    CoveredTrajectory t{value, {}, records};
-    for (const BoundRecord& r : records) t.bounds_m.push_back(r.bound_m);
-    cover.trajectories.push_back(t);
+  optimise_envelope(c, x, grid);
+  const GridDifferences d = grid_differences(c, grid, min_width);
+  for (const auto& [value, t] : grid) {
+    CoveredTrajectory ct{value, {}, t.records};
+    for (const BoundRecord& r : t.records) ct.bounds_m.push_back(r.bound_m);
+    cover.trajectories.push_back(ct);
+    cover.grid.push_back(value);
   }
-  for (const auto& [value, records] : grid) cover.grid.push_back(value);
   cover.tolerance = c.trajectory_tolerance;
-  cover.largest_neighbour_difference = largest;
-  cover.tolerance_met = largest <= c.trajectory_tolerance;
-  cover.unresolved_intervals = unresolved;  // narrowest intervals still above the tolerance
-  cover.records = combined;
+  cover.largest_neighbour_difference = d.largest;
+  cover.tolerance_met = d.largest <= c.trajectory_tolerance;
+  cover.unresolved_intervals = d.unresolved;  // narrowest intervals still above the tolerance
+  cover.records = largest_bounds(grid, range.nominal);
   return cover;
 }
 
@@ -686,13 +813,14 @@ HorizonsResult step_horizons(const StudyConfig& c, const StepContext& x) {
   const BoundsResult& bounds = finished(x.done->bounds, kBoundsStep);
   const BoundRecord& design = problems.has_parameters ? bounds.design_covered : bounds.design;
   HorizonsResult j;
-  j.records = chained_horizon_records(c, x, envelope_problem(problems), design.theta);
+  const iqc::AnalysisProblem envelope = envelope_problem(problems);
+  j.records = chained_horizon_records(c, x, envelope, design.theta);
   write_records_csv(x.dir + "/horizons.csv", j.records);
   j.set = envelope_set(problems);
   j.b = c.horizon_bound;
   j.release_s = problems.disk.horizon.t0_s;
   if (!c.trajectory_cover.empty()) {
-    j.cover = trajectory_cover(c, x, j.records);
+    j.cover = trajectory_cover(c, x, envelope, j.records);
     if (j.cover->ok)  // its records: the largest bounds over the grid
       write_records_csv(x.dir + "/horizons_cover.csv", j.cover->records);
   }

@@ -158,6 +158,49 @@ TEST(Study, ReducedStudyHoldsItsClaimsAndWritesConsistentFigureData) {
   const double norm = steps["2-linearize"]["disturbance_norm"];
   const double gramian = steps["2-linearize"]["nominal_gain"];
 
+  // The wind's set is the campaign's for every trajectory of the envelope's grid: the L2 norm of
+  // its most energetic gust (1.2 m^3/s^2, data/campaigns/takeoff.yaml) met at its lowest take-off
+  // airspeed, 9 m/s, a time-domain energy E / V (a 1-cos gust in space met at V). A problem made
+  // about the trajectory at 9 m/s with the campaign dispersed about it would assume 8 m/s, about
+  // the one at 11 m/s 10 m/s.
+  EXPECT_NEAR(norm, std::sqrt(1.2 / 9.0), 1e-12);
+  const json horizons = read_json(dir + "/4-horizons/step.json")["result"];
+  const json& grid = horizons["cover"]["trajectories"];
+  ASSERT_GE(grid.size(), 3u);
+  int trajectory_problems = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir + "/4-horizons")) {
+    if (e.path().filename().string().rfind("trajectory_", 0) != 0 || !e.is_directory()) continue;
+    std::ifstream in(e.path() / "problem.yaml");
+    std::string line;
+    double problem_norm = 0.0;
+    while (std::getline(in, line))
+      if (line.rfind("disturbance_norm:", 0) == 0) problem_norm = std::stod(line.substr(17));
+    EXPECT_NEAR(problem_norm, norm, 1e-12) << e.path();
+    ++trajectory_problems;
+  }
+  EXPECT_EQ(trajectory_problems + 1, static_cast<int>(grid.size()));  // the nominal's is step 2's
+  // The envelope at each horizon is the largest bound over the grid, and that bound is an
+  // optimised analysis's (the others may be a neighbour's multiplier, verified): so it equals the
+  // envelope of optimised analyses of every trajectory. Every bound, optimised or not, is at least
+  // its trajectory's nominal gain times the norm (the Gramian value: no wind set is smaller).
+  const json& largest = horizons["cover"]["records"];
+  for (std::size_t i = 0; i < largest.size(); ++i) {
+    double top = 0.0;
+    bool top_optimised = false;
+    for (const json& t : grid) {
+      const json& rec = t["records"][i];
+      ASSERT_TRUE(rec["feasible"].get<bool>()) << rec.dump();
+      const double bound = rec["bound_m"].get<double>();
+      EXPECT_GE(bound, rec["nominal_gamma"].get<double>() * norm * (1.0 - 1e-6)) << rec.dump();
+      if (bound > top) {
+        top = bound;
+        top_optimised = rec["optimised"].get<bool>();
+      }
+    }
+    EXPECT_EQ(largest[i]["bound_m"].get<double>(), top) << "horizon " << i;
+    EXPECT_TRUE(top_optimised) << "horizon " << i;
+  }
+
   // Fig. 7 data: b = 0.001, 0.251, 0.501 and the stop 0.51, all feasible, bounds
   // non-decreasing, the smallest b at least the nominal Gramian bound and close to it.
   std::vector<std::string> head;

@@ -350,6 +350,49 @@ TEST(RobustBound, SeededPolishOnlyReachesTheFullSearchOptimum) {
               fallback.optimizer_evaluations);
 }
 
+// analyse_multiplier (the study's envelope, for the trajectories that do not decide it): one
+// fixed multiplier's smallest feasible gamma. At the analysis's optimum it is the analysis's
+// gamma (the same final search, to the final tolerance); at a neighbouring problem's optimum
+// (b = 0.45, applied at b = 0.5) it is a guaranteed bound: at least every sampled static member of
+// the set (exact Gramian gains), for a few solves. (Not necessarily at least the full search's
+// gamma: the search is local, and stops 0.27 % above what a polish from this seed reaches, the
+// test above.) A multiplier with no
+// feasible gamma is no bound, with a reason.
+TEST(RobustBound, OneFixedMultiplierGivesABoundAboveTheOptimum) {
+  const AnalysisProblem p = problem(0.5);
+  const AnalysisResult full = analyse(p);
+  const AnalysisResult neighbour = analyse(problem(0.45));
+  ASSERT_TRUE(full.feasible && neighbour.feasible);
+  const AnalysisResult same = analyse_multiplier(p, full.theta, full.gamma);
+  ASSERT_TRUE(same.feasible) << same.reason;
+  EXPECT_NEAR(same.gamma, full.gamma, p.settings.final_rel_tol * full.gamma);
+  EXPECT_EQ(same.nominal_gamma, full.nominal_gamma);
+  const AnalysisResult near = analyse_multiplier(p, neighbour.theta, neighbour.gamma);
+  ASSERT_TRUE(near.feasible) << near.reason;
+  const SampledLowerBound lower = sampled_lower_bound(p, 9);
+  EXPECT_GE(near.gamma, lower.gamma * (1.0 - kSolverSlack));
+  EXPECT_NEAR(near.bound, near.gamma * p.disturbance_norm, 1e-15 * near.bound);
+  EXPECT_LT(near.riccati_solves, 30);
+  EXPECT_EQ(near.theta, neighbour.theta);
+  std::printf(
+      "[ measured ] the b = 0.45 optimum at b = 0.5: gamma %.7g (optimum %.7g), %ld solves\n",
+      near.gamma, full.gamma, near.riccati_solves);
+  // A corner of the box with no feasible gamma.
+  const std::vector<ParameterSpec> box = p.uncertainty.parameters();
+  const LtvSystem H = extended_system(p);
+  for (unsigned corner = 0; corner < (1U << box.size()); ++corner) {
+    std::vector<double> theta(box.size());
+    for (std::size_t j = 0; j < box.size(); ++j)
+      theta[j] = ((corner >> j) & 1U) != 0 ? box[j].upper : box[j].lower;
+    if (gain_for_multiplier(p, H, theta, 0.0, 1.0, {1e-3, 1e6, 200}).feasible) continue;
+    const AnalysisResult none = analyse_multiplier(p, theta, full.gamma);
+    EXPECT_FALSE(none.feasible);
+    EXPECT_FALSE(none.reason.empty());
+    return;
+  }
+  ADD_FAILURE() << "no corner of the box is infeasible";
+}
+
 // 100000 threads (beyond what the OpenMP runtime can create) are bounded by the members and the
 // processors: the same bound as one thread.
 TEST(RobustBound, AbsurdThreadCountIsBounded) {
