@@ -158,9 +158,14 @@ int run_study(const StudyConfig& c, const StudyOptions& o, std::ostream& log) {
       json saved = read_study_record(record);
       if (saved.value("fingerprint", "") == fp) {
         keep_saved(results, s.name, saved, record);
-        done[s.name] = saved["result"];
-        log << "[" << index << of << s.title << ": done before, kept\n";
-        continue;
+        // A step that failed is not finished work: it runs again, and stops the study again if
+        // it fails again (the later steps cannot do without it).
+        if (s.failure == nullptr || !s.failure(results)) {
+          done[s.name] = saved["result"];
+          log << "[" << index << of << s.title << ": done before, kept\n";
+          continue;
+        }
+        log << "[" << index << of << s.title << ": failed before, run again\n";
       }
     }
     log << "[" << index << of << s.title << " ...\n";

@@ -3,7 +3,7 @@
 // after a change of any of them --resume exits with 2 naming the file. The study runs on a copy of
 // the shipped data; a throttle closed by an override makes its nominal takeoff glide to the ground
 // (at 13 s; the run is lengthened to 30 s so that it does whatever the data), so the study stops
-// after its first step: the cheapest study with a finished step, under a second.
+// after its first step: the cheapest study with a step record, under a second.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -89,11 +89,15 @@ TEST(StudyResume, ADataFileChangedAfterAStepIsRefusedNamingIt) {
   EXPECT_NE(settings.output.find("same study file and settings"), std::string::npos)
       << settings.output;
 
-  // The data as they were: the finished step is kept.
+  // The data as they were: the step's record is accepted, but a failed step is not finished
+  // work, so it runs again and stops the study again; the steps after it never run on it.
   const CliResult again = run_hale(study + " --resume");
   EXPECT_EQ(again.exit_code, 1) << again.output;
-  EXPECT_NE(again.output.find("[1/7] nominal takeoff: done before, kept"), std::string::npos)
+  EXPECT_NE(again.output.find("[1/7] nominal takeoff: failed before, run again"), std::string::npos)
       << again.output;
+  EXPECT_NE(again.output.find("study stopped: 1-nominal failed: ground contact"), std::string::npos)
+      << again.output;
+  EXPECT_EQ(again.output.find("[2/7]"), std::string::npos) << again.output;
 }
 
 }  // namespace
