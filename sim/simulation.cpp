@@ -228,6 +228,115 @@ double lowest_height(const Dynamics& d, const Eigen::VectorXd& x, const Dynamics
   for (const auto& r : ctx.aero_work.strip_position_b) lowest = std::min(lowest, h - down.dot(r));
   return lowest;
 }
+// The scenario's wind, trailer and trim increments in a context of `dyn`; the gust's amplitude
+// and the turbulence series (drawn for the run) as the run reports them.
+DynamicsContext run_context(const Scenario& sc, const Dynamics& dyn, SimulationResult& res) {
+  DynamicsContext ctx = dyn.make_context();
+  ctx.increments = res.trim.increments;
+  ctx.on_trailer = sc.on_trailer;
+  ctx.wind.enabled = sc.wind.enabled;
+  ctx.wind.gust = sc.wind.gust;
+  if (sc.wind.gust) res.gust_amplitude_mps = sc.wind.gust->amplitude_mps;
+  if (sc.wind.enabled && sc.wind.series) ctx.wind.series.push_back(*sc.wind.series);
+  if (sc.wind.enabled && sc.wind.turbulence)
+    ctx.wind.series.push_back(
+        models::generate_dryden_series(*sc.wind.turbulence, sc.seed, sc.run_index));
+  return ctx;
+}
+
+// The pilot's inputs of the scenario's timeline at time t: the throttle ramp from trim to its
+// target, the rotation's attitude step, the speed and climb-rate references.
+struct PilotTimeline {
+  const Scenario& sc;
+  ControlInputs trim_inputs;
+  double trim_pitch_rad = 0.0;
+
+  [[nodiscard]] fcs::PilotInput at(double t, bool held) const {
+    fcs::PilotInput p;
+    p.mode = sc.mode;
+    p.held = held;
+    p.throttle = trim_inputs.throttle;
+    if (sc.throttle.enabled && t >= sc.throttle.start_s) {
+      const double span = sc.throttle.end_s - sc.throttle.start_s;
+      const double f = span > 0.0 ? std::min(1.0, (t - sc.throttle.start_s) / span) : 1.0;
+      p.throttle = trim_inputs.throttle + f * (sc.throttle.target - trim_inputs.throttle);
+    }
+    p.veas_ref_mps = sc.veas_ref_mps;
+    p.pitch_attitude_cmd_rad =
+        (sc.rotation.enabled && t >= sc.rotation.time_s) ? sc.rotation.pitch_rad : trim_pitch_rad;
+    if (sc.climb_rate_ref_mps) {
+      p.climb_rate_given = true;
+      p.climb_rate_ref_mps = *sc.climb_rate_ref_mps;
+    }
+    p.elevator_rad = trim_inputs.surface_commands_rad[0];
+    return p;
+  }
+};
+
+ControlInputs to_inputs(const fcs::SurfaceCommands& c) {
+  ControlInputs in;
+  in.surface_commands_rad = {c.elevator_rad, c.aileron_rad, c.rudder_rad};
+  in.throttle = c.throttle;
+  return in;
+}
+
+// The sensor signals as the FCS receives them: the sensors' own filters, their delays (whole
+// samples, started settled at the first sample) and, if the scenario has it, their noise.
+class SensorPath {
+ public:
+  SensorPath(const Scenario& sc, const Dynamics& dyn, const models::SensorSample& initial)
+      : dyn_(dyn) {
+    const double dt = sc.sample_period_s;
+    if (sc.sensor_noise) noise_.emplace(sc.aircraft->sensors, dt, sc.seed, sc.run_index);
+    for (std::size_t c = 0; c < models::kSensorChannelCount; ++c) {
+      delays_.emplace_back(sc.aircraft->sensors.channels[c].delay_s, dt);
+      delays_.back().reset(initial[c]);
+    }
+  }
+  models::SensorSample sample(double t, const Eigen::VectorXd& x, const DynamicsContext& ctx) {
+    models::SensorSample s = dyn_.filtered_sensors(t, x, ctx);
+    for (std::size_t c = 0; c < s.size(); ++c) s[c] = delays_[c].push(s[c]);
+    if (noise_) noise_->corrupt(s);
+    return s;
+  }
+
+ private:
+  const Dynamics& dyn_;
+  std::vector<models::SampleDelay> delays_;
+  std::optional<models::SensorNoise> noise_;
+};
+
+// Why a run ends at t_next after a step, if it does: a non-finite state, the envelope left
+// (angle of attack or airspeed), or, after release, ground contact (which is also an event).
+// Updates the lowest altitude after release.
+struct RunEnd {
+  RunStatus status = RunStatus::kOk;
+  std::string reason;
+};
+std::optional<RunEnd> run_end_after_step(const Scenario& sc, const Dynamics& dyn,
+                                         const Eigen::VectorXd& x, const DynamicsContext& ctx,
+                                         double t_next, SimulationResult& res) {
+  if (!x.allFinite())
+    return RunEnd{RunStatus::kDiverged, "non-finite state at t = " + std::to_string(t_next) + " s"};
+  const double alpha = ctx.record.alpha_rad;
+  if (std::abs(alpha) > sc.max_alpha_rad || ctx.record.tas_mps > sc.max_airspeed_mps) {
+    std::ostringstream s;
+    s << "left the envelope at t = " << t_next << " s: "
+      << (std::abs(alpha) > sc.max_alpha_rad ? "alpha_deg = " + std::to_string(alpha * kRadToDeg)
+                                             : "tas_mps = " + std::to_string(ctx.record.tas_mps));
+    return RunEnd{RunStatus::kDiverged, s.str()};
+  }
+  if (ctx.on_trailer) return std::nullopt;
+  res.min_altitude_after_release_m =
+      std::min(res.min_altitude_after_release_m, -x(StateLayout::kPosition + 2));
+  const double low = lowest_height(dyn, x, ctx);
+  if (low >= 0.0) return std::nullopt;
+  std::ostringstream s;
+  s << "ground contact at t = " << t_next << " s (airframe " << -low << " m below ground)";
+  res.events.push_back({t_next, "ground_contact", s.str()});
+  return RunEnd{RunStatus::kGroundContact, s.str()};
+}
+
 }  // namespace
 
 const char* to_string(RunStatus status) {
@@ -262,9 +371,6 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& options) 
   const auto wall_start = std::chrono::steady_clock::now();
   SimulationResult res;
   const Dynamics dyn(sc.aircraft);
-  const auto& layout = dyn.layout();
-  const auto& ac = *sc.aircraft;
-
   res.trim = trim(dyn, {sc.veas_mps, sc.altitude_m, sc.gamma_rad});
   if (!res.trim.converged) {
     res.status = RunStatus::kTrimFailed;
@@ -273,16 +379,7 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& options) 
   }
   std::optional<DiskAboutNominal> disk = disk_of(sc);
   if (disk) res.events.push_back({0.0, "elevator_disk", describe(*sc.elevator_disk)});
-  DynamicsContext ctx = dyn.make_context();
-  ctx.increments = res.trim.increments;
-  ctx.on_trailer = sc.on_trailer;
-  ctx.wind.enabled = sc.wind.enabled;
-  ctx.wind.gust = sc.wind.gust;
-  if (sc.wind.gust) res.gust_amplitude_mps = sc.wind.gust->amplitude_mps;
-  if (sc.wind.enabled && sc.wind.series) ctx.wind.series.push_back(*sc.wind.series);
-  if (sc.wind.enabled && sc.wind.turbulence)
-    ctx.wind.series.push_back(
-        models::generate_dryden_series(*sc.wind.turbulence, sc.seed, sc.run_index));
+  DynamicsContext ctx = run_context(sc, dyn, res);
 
   const double dt = sc.sample_period_s;
   const long end_tick = to_tick(sc.end_s, dt);
@@ -293,64 +390,24 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& options) 
   Eigen::VectorXd x = res.trim.state;
   ControlInputs u = res.trim.inputs;
   const ControlInputs trim_u = res.trim.inputs;
-
-  std::optional<fcs::FlightControlComputer> fcc;
-  if (sc.laws) fcc.emplace(*sc.laws);
-  std::optional<models::SensorNoise> noise;
-  if (sc.sensor_noise) noise.emplace(ac.sensors, dt, sc.seed, sc.run_index);
-  std::vector<models::SampleDelay> delays;
+  const PilotTimeline pilot{sc, trim_u, res.trim.pitch_rad};
   const models::SensorSample initial = dyn.filtered_sensors(0.0, x, ctx);
-  for (std::size_t c = 0; c < models::kSensorChannelCount; ++c) {
-    delays.emplace_back(ac.sensors.channels[c].delay_s, dt);
-    delays.back().reset(initial[c]);
-  }
-
-  const auto pilot_at = [&](double t, bool held) {
-    fcs::PilotInput p;
-    p.mode = sc.mode;
-    p.held = held;
-    p.throttle = trim_u.throttle;
-    if (sc.throttle.enabled && t >= sc.throttle.start_s) {
-      const double span = sc.throttle.end_s - sc.throttle.start_s;
-      const double f = span > 0.0 ? std::min(1.0, (t - sc.throttle.start_s) / span) : 1.0;
-      p.throttle = trim_u.throttle + f * (sc.throttle.target - trim_u.throttle);
-    }
-    p.veas_ref_mps = sc.veas_ref_mps;
-    p.pitch_attitude_cmd_rad = (sc.rotation.enabled && t >= sc.rotation.time_s)
-                                   ? sc.rotation.pitch_rad
-                                   : res.trim.pitch_rad;
-    if (sc.climb_rate_ref_mps) {
-      p.climb_rate_given = true;
-      p.climb_rate_ref_mps = *sc.climb_rate_ref_mps;
-    }
-    p.elevator_rad = trim_u.surface_commands_rad[0];
-    return p;
-  };
-  const auto to_inputs = [](const fcs::SurfaceCommands& c) {
-    ControlInputs in;
-    in.surface_commands_rad = {c.elevator_rad, c.aileron_rad, c.rudder_rad};
-    in.throttle = c.throttle;
-    return in;
-  };
-  const auto sample_sensors = [&](double t) {
-    models::SensorSample s = dyn.filtered_sensors(t, x, ctx);
-    for (std::size_t c = 0; c < s.size(); ++c) s[c] = delays[c].push(s[c]);
-    if (noise) noise->corrupt(s);
-    return s;
-  };
-
-  if (fcc) {
+  SensorPath sensors(sc, dyn, initial);
+  std::optional<fcs::FlightControlComputer> fcc;
+  if (sc.laws) {
+    fcc.emplace(*sc.laws);
     fcs::SurfaceCommands trim_cmd;
     trim_cmd.elevator_rad = trim_u.surface_commands_rad[0];
     trim_cmd.throttle = trim_u.throttle;
-    fcc->initialize(to_measurements(initial), pilot_at(0.0, sc.on_trailer), trim_cmd);
+    fcc->initialize(to_measurements(initial), pilot.at(0.0, sc.on_trailer), trim_cmd);
   }
 
   IntegratorOptions solver = sc.solver;
-  if (sc.scale_tolerances_by_state) solver.absolute_tolerance_scales = layout.tolerance_scales();
+  if (sc.scale_tolerances_by_state)
+    solver.absolute_tolerance_scales = dyn.layout().tolerance_scales();
   double tick_start_s = 0.0;  // the elevator disk's command varies inside the sample
   CvodeIntegrator integ(
-      layout.size(),
+      dyn.layout().size(),
       [&](double t, const Eigen::Ref<const Eigen::VectorXd>& xs, Eigen::Ref<Eigen::VectorXd> xd) {
         if (disk)
           dyn.derivative(t, xs, disk->applied(u, t - tick_start_s), ctx, xd);
@@ -362,7 +419,7 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& options) 
   Recorder recorder(dyn, fcc.has_value(), disk.has_value());
   res.channels = recorder.names();
   res.min_altitude_after_release_m = -x(StateLayout::kPosition + 2);
-  bool restart = true;
+  bool restart = true;  // the integrator starts again after a discontinuity
   double t = 0.0;
   for (long k = 0; k <= end_tick; ++k) {
     t = static_cast<double>(k) * dt;
@@ -379,25 +436,28 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& options) 
       res.events.push_back({t, "gust_start", s.str()});
       restart = true;
     }
-    const models::SensorSample measured = sample_sensors(t);
+    // The sample: sensors, the FCS (or the trim inputs with the pilot's throttle), the record.
+    const models::SensorSample measured = sensors.sample(t, x, ctx);
     if (fcc) {
-      u = to_inputs(fcc->step(to_measurements(measured), pilot_at(t, ctx.on_trailer)));
+      u = to_inputs(fcc->step(to_measurements(measured), pilot.at(t, ctx.on_trailer)));
     } else {
       u = trim_u;
-      u.throttle = pilot_at(t, ctx.on_trailer).throttle;
+      u.throttle = pilot.at(t, ctx.on_trailer).throttle;
     }
     tick_start_s = t;
     if (disk) disk->begin_tick(k, u);
     const ControlInputs applied = disk ? disk->applied(u, 0.0) : u;
-    if (options.record_history && (k % sc.output_decimation == 0 || k == end_tick))
+    const bool recorded = k % sc.output_decimation == 0 || k == end_tick;
+    if (options.record_history && recorded)
       recorder.record(t, x, u, applied, ctx, measured, fcc ? &*fcc : nullptr);
-    if (options.record_states && (k % sc.output_decimation == 0 || k == end_tick)) {
+    if (options.record_states && recorded) {
       res.state_times_s.push_back(t);
       res.states.push_back(x);
       res.inputs.push_back(applied);
     }
     if (k == end_tick) break;
 
+    // The step to the next sample, and whether the run ends there.
     if (restart || sc.reinitialise_each_sample) integ.reinitialise(t, x);
     restart = false;
     double reached = t;
@@ -410,36 +470,11 @@ SimulationResult simulate(const Scenario& sc, const SimulationOptions& options) 
     }
     if (disk) disk->end_tick(dt);
     const double t_next = static_cast<double>(k + 1) * dt;
-    if (!x.allFinite()) {
-      res.status = RunStatus::kDiverged;
-      res.reason = "non-finite state at t = " + std::to_string(t_next) + " s";
+    if (const std::optional<RunEnd> end = run_end_after_step(sc, dyn, x, ctx, t_next, res)) {
+      res.status = end->status;
+      res.reason = end->reason;
       t = t_next;
       break;
-    }
-    const double alpha = ctx.record.alpha_rad;
-    if (std::abs(alpha) > sc.max_alpha_rad || ctx.record.tas_mps > sc.max_airspeed_mps) {
-      res.status = RunStatus::kDiverged;
-      std::ostringstream s;
-      s << "left the envelope at t = " << t_next << " s: "
-        << (std::abs(alpha) > sc.max_alpha_rad ? "alpha_deg = " + std::to_string(alpha * kRadToDeg)
-                                               : "tas_mps = " + std::to_string(ctx.record.tas_mps));
-      res.reason = s.str();
-      t = t_next;
-      break;
-    }
-    if (!ctx.on_trailer) {
-      res.min_altitude_after_release_m =
-          std::min(res.min_altitude_after_release_m, -x(StateLayout::kPosition + 2));
-      const double low = lowest_height(dyn, x, ctx);
-      if (low < 0.0) {
-        res.status = RunStatus::kGroundContact;
-        std::ostringstream s;
-        s << "ground contact at t = " << t_next << " s (airframe " << -low << " m below ground)";
-        res.reason = s.str();
-        res.events.push_back({t_next, "ground_contact", s.str()});
-        t = t_next;
-        break;
-      }
     }
   }
   res.end_time_s = t;
