@@ -3,6 +3,7 @@
 #include <utility>
 
 #include "common/error.hpp"
+#include "common/serial_nvector_ops.hpp"
 
 namespace hale::sim {
 namespace {
@@ -24,6 +25,7 @@ OdeSolverOptions solver_options(int n_states, const IntegratorOptions& options) 
   s.max_step = options.max_step_s;
   s.max_order = options.max_order;
   s.warm_start = options.warm_start;
+  s.customise_vector = use_compiled_serial_ops;  // the same bits, faster
   return s;
 }
 
