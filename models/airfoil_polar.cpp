@@ -56,29 +56,6 @@ AirfoilPolar::AirfoilPolar(std::string name, const std::vector<double>& alpha_ra
   zero_lift_alpha_ = a1 - table_at(alpha_rad, cl, a1) / lift_slope_;
 }
 
-AirfoilPolar::Cell AirfoilPolar::cell_of(double alpha_rad) const noexcept {
-  // Wrap into [-pi, pi) only when needed: std::remainder is slow and the hot path rarely leaves.
-  double a = alpha_rad;
-  if (a < -kPi || a >= kPi) a -= 2.0 * kPi * std::floor((a + kPi) / (2.0 * kPi));
-  const double x = (a + kPi) * inv_step_;
-  auto i = static_cast<std::size_t>(x);
-  if (i >= cl_.size() - 1) i = cl_.size() - 2;
-  return {i, x - static_cast<double>(i)};
-}
-
-PolarPoint AirfoilPolar::at(double alpha_rad) const {
-  const auto [i, t] = cell_of(alpha_rad);
-  return {hermite_unit(cl_[i], cl_[i + 1], dcl_[i], dcl_[i + 1], t),
-          hermite_unit(cd_[i], cd_[i + 1], dcd_[i], dcd_[i + 1], t),
-          hermite_unit(cm_[i], cm_[i + 1], dcm_[i], dcm_[i + 1], t)};
-}
-
-double AirfoilPolar::lift(double alpha_rad, double& slope_per_rad) const {
-  const auto [i, t] = cell_of(alpha_rad);
-  slope_per_rad = hermite_unit_slope(cl_[i], cl_[i + 1], dcl_[i], dcl_[i + 1], t) * inv_step_;
-  return hermite_unit(cl_[i], cl_[i + 1], dcl_[i], dcl_[i + 1], t);
-}
-
 AirfoilPolar load_airfoil_polar(const std::string& path) {
   const CsvTable t = read_csv(path);
   t.allow_only(path, {"alpha_deg", "cl", "cd", "cm"});

@@ -5,9 +5,13 @@
 // cubic (PCHIP) interpolant, so that a lookup is one index computation and one cubic Hermite blend
 // (no search in the hot loop). The coefficients are C1 in alpha: a kink at every table node would
 // make the integrator restart its order each time a strip's angle crosses one.
+#include <cmath>
 #include <cstddef>
+#include <numbers>
 #include <string>
 #include <vector>
+
+#include "common/interpolation.hpp"
 
 namespace hale::models {
 
@@ -24,10 +28,19 @@ class AirfoilPolar {
                const std::vector<double>& cl, const std::vector<double>& cd,
                const std::vector<double>& cm);
 
-  // Any alpha; wrapped into [-pi, pi).
-  [[nodiscard]] PolarPoint at(double alpha_rad) const;
+  // Any alpha; wrapped into [-pi, pi). Inline: the strips' loop calls them several times each.
+  [[nodiscard]] PolarPoint at(double alpha_rad) const noexcept {
+    const auto [i, t] = cell_of(alpha_rad);
+    return {hermite_unit(cl_[i], cl_[i + 1], dcl_[i], dcl_[i + 1], t),
+            hermite_unit(cd_[i], cd_[i + 1], dcd_[i], dcd_[i + 1], t),
+            hermite_unit(cm_[i], cm_[i + 1], dcm_[i], dcm_[i + 1], t)};
+  }
   // c_l alone and its slope [1/rad]: the inner loop of the induced-angle iteration.
-  [[nodiscard]] double lift(double alpha_rad, double& slope_per_rad) const;
+  [[nodiscard]] double lift(double alpha_rad, double& slope_per_rad) const noexcept {
+    const auto [i, t] = cell_of(alpha_rad);
+    slope_per_rad = hermite_unit_slope(cl_[i], cl_[i + 1], dcl_[i], dcl_[i + 1], t) * inv_step_;
+    return hermite_unit(cl_[i], cl_[i + 1], dcl_[i], dcl_[i + 1], t);
+  }
 
   // Largest c_l in attached flow and its angle (the stall angle), from the source table.
   [[nodiscard]] double cl_max() const { return cl_max_; }
@@ -42,7 +55,17 @@ class AirfoilPolar {
     std::size_t index;
     double t;  // position in the cell, [0, 1)
   };
-  [[nodiscard]] Cell cell_of(double alpha_rad) const noexcept;
+  [[nodiscard]] Cell cell_of(double alpha_rad) const noexcept {
+    // Wrap into [-pi, pi) only when needed: std::remainder is slow and the hot path rarely
+    // leaves.
+    constexpr double kPi = std::numbers::pi;
+    double a = alpha_rad;
+    if (a < -kPi || a >= kPi) a -= 2.0 * kPi * std::floor((a + kPi) / (2.0 * kPi));
+    const double x = (a + kPi) * inv_step_;
+    auto i = static_cast<std::size_t>(x);
+    if (i >= cl_.size() - 1) i = cl_.size() - 2;
+    return {i, x - static_cast<double>(i)};
+  }
 
   std::string name_;
   double step_rad_;
