@@ -3,6 +3,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstdio>
+#include <span>
 
 #include "models/unsteady_aero.hpp"
 
@@ -13,6 +14,7 @@ void AeroWorkspace::resize(std::size_t n_strips, Eigen::Index n_lags) {
   strip_moment_b.assign(n_strips, Eigen::Vector3d::Zero());
   strip_position_b.assign(n_strips, Eigen::Vector3d::Zero());
   strip_alpha_rad.assign(n_strips, 0.0);
+  strip_flow.assign(n_strips, StripFlow{});
   const auto n6 = 6 * static_cast<Eigen::Index>(n_strips);
   strip_motion.setZero(n6);
   strip_rate.setZero(n6);
@@ -96,23 +98,172 @@ namespace {
 constexpr int kUnsteadyLagsWagner = static_cast<int>(kWagnerLags);
 constexpr int kUnsteadyLagsKuessner = static_cast<int>(kKuessnerLags);
 
-// Solves a = phi - kappa * (c_l(a) + dcl) by Newton's method on the polar.
-// The start is the solution for the linear lift curve (exact below stall but for the table's
-// curvature), so attached flow converges in two or three iterations.
-double effective_alpha(const AirfoilPolar& polar, double phi, double kappa, double dcl) {
-  const double slope0 = polar.lift_slope_per_rad();
-  double a = (phi + kappa * (slope0 * polar.zero_lift_alpha_rad() - dcl)) / (1.0 + kappa * slope0);
-  for (int it = 0; it < 8; ++it) {
-    double slope = 0.0;
-    const double cl = polar.lift(a, slope);
-    const double f = a - phi + kappa * (cl + dcl);
-    const double df = 1.0 + kappa * slope;
-    // Past stall the slope can make df small or negative: fall back to a damped fixed point.
-    const double step = df > 0.2 ? f / df : 0.5 * f;
-    a -= step;
-    if (std::abs(step) < 1e-11) break;
+// What the strips of one surface share.
+struct SurfacePass {
+  const Aircraft& aircraft;
+  const AeroState& state;
+  const SurfaceInfo& surface;
+  const AirfoilPolar& polar;
+  Eigen::Vector3d down_e;  // earth-down in body axes
+  double downwash_rad;
+  bool unsteady;
+  bool lagging;  // unsteady and the lags not settled
+};
+
+// Strip i's deformed geometry, its air velocity and the angle it meets (the geometric one less
+// the downwash; with the unsteady model shifted by the lags' deficit, whose inputs and rates it
+// writes into `work` with the strip's position).
+StripFlow strip_flow(const SurfacePass& pass, std::size_t i, AeroWorkspace& work) {
+  const AeroState& s = pass.state;
+  const Strip& st = pass.aircraft.strips[i];
+  const auto row = 6 * static_cast<Eigen::Index>(i);
+  const auto lag_row = kUnsteadyStripStates * static_cast<Eigen::Index>(i);
+  StripFlow f;
+  f.r = st.r_b + work.strip_motion.segment<3>(row);
+  const Eigen::Vector3d theta = work.strip_motion.segment<3>(row + 3);
+  Eigen::Vector3d v = s.v_b + s.omega_b.cross(f.r) + work.strip_rate.segment<3>(row);
+  if (s.wind_b != nullptr) v -= s.wind_b[i];
+  f.xc = st.chord_b + theta.cross(st.chord_b);
+  f.yc = st.span_b + theta.cross(st.span_b);
+  f.zc = st.normal_b + theta.cross(st.normal_b);
+  f.u = v.dot(f.xc);
+  f.w = v.dot(f.zc);
+  f.v2 = f.u * f.u + f.w * f.w;
+  work.strip_position_b[i] = f.r;
+  f.moving = !(f.v2 < 1e-8);
+  if (!f.moving) {
+    work.strip_force_b[i].setZero();
+    work.strip_moment_b[i].setZero();
+    work.strip_load.segment<6>(row).setZero();
+    if (pass.unsteady) {
+      work.lag_input.segment<kUnsteadyStripStates>(lag_row).setZero();
+      work.lag_rate.segment<kUnsteadyStripStates>(lag_row).setZero();
+    }
+    return f;
   }
-  return a;
+  f.speed = std::sqrt(f.v2);
+  f.phi = std::atan2(f.w, f.u) - pass.downwash_rad;
+  f.kappa = pass.surface.induced_factor;
+  if (pass.aircraft.aero.ground_effect) {
+    const double height = s.cg_height_m - pass.down_e.dot(f.r);
+    f.kappa *= ground_effect_factor(height, pass.surface.span_m);
+  }
+  f.delta = st.control == Control::kNone
+                ? 0.0
+                : st.control_sign * s.controls_rad[static_cast<std::size_t>(st.control)];
+  f.dcl = st.dcl_dcontrol * f.delta;
+  if (!pass.unsteady) return f;
+  // Circulation from the wash at the three-quarter chord (motion, elastic motion, the control's
+  // lift as its equivalent angle) through Wagner's function, and from the gust met at the leading
+  // edge through Kuessner's. The lags shift the angle the polar sees by their deficit, so settled
+  // lags give the quasi-steady angle exactly.
+  const double pitch_rate_radps = (s.omega_b + work.strip_rate.segment<3>(row + 3)).dot(f.yc);
+  const double gust_c4_mps = s.wind_b != nullptr ? -s.wind_b[i].dot(f.zc) : 0.0;
+  const double gust_le_mps = s.wind_le_b != nullptr ? -s.wind_le_b[i].dot(f.zc) : gust_c4_mps;
+  // The quarter-chord wash of the quasi-steady model without the gust, and the wash at the
+  // three-quarter chord (plus the strip's pitch rate times the half chord).
+  const double wash_c4_mps =
+      f.speed * (f.phi + f.dcl / pass.polar.lift_slope_per_rad()) - gust_c4_mps;
+  const UnsteadyStripSection section = unsteady_section(st);
+  UnsteadyStripInput in;
+  in.airspeed_mps = f.speed;
+  in.density_kgpm3 = s.density_kgpm3;
+  in.wash_34_mps =
+      three_quarter_chord_wash_mps(section, f.speed, 0.0, wash_c4_mps, pitch_rate_radps);
+  in.gust_mps = gust_le_mps;
+  in.pitch_rate_radps = pitch_rate_radps;
+  const UnsteadyStripRates rates =
+      unsteady_strip_rates(section, Eigen::Map<const UnsteadyStripState>(s.lags + lag_row), in);
+  work.lag_input.segment<kUnsteadyLagsWagner>(lag_row).setConstant(in.wash_34_mps);
+  work.lag_input.segment<kUnsteadyLagsKuessner>(lag_row + kUnsteadyLagsWagner)
+      .setConstant(gust_le_mps);
+  const double circulatory_mps = pass.lagging ? rates.circulatory_wash_mps : in.wash_34_mps;
+  const double gust_mps = pass.lagging ? rates.gust_wash_mps : gust_le_mps;
+  if (pass.lagging)
+    work.lag_rate.segment<kUnsteadyStripStates>(lag_row) = rates.state_dot_mps2;
+  else
+    work.lag_rate.segment<kUnsteadyStripStates>(lag_row).setZero();
+  f.phi += ((circulatory_mps - wash_c4_mps) + (gust_mps - gust_c4_mps)) / f.speed;
+  // Apparent mass: the pitch-rate terms here; the accelerations' in the mass matrix.
+  const double width_m = st.area_m2 / st.chord_m;
+  f.apparent_force = -(rates.loads.apparent_mass_lift_npm * width_m) * f.zc;
+  f.apparent_moment = (rates.loads.pitch_moment_ea_nmpm * width_m) * f.yc;
+  return f;
+}
+
+// One Newton step on a = phi - kappa * (c_l(a) + dcl); returns the step.
+double newton_step(const AirfoilPolar& polar, StripFlow& f) {
+  double slope = 0.0;
+  const double cl = polar.lift(f.alpha_rad, slope);
+  const double residual = f.alpha_rad - f.phi + f.kappa * (cl + f.dcl);
+  const double df = 1.0 + f.kappa * slope;
+  // Past stall the slope can make df small or negative: fall back to a damped fixed point.
+  const double step = df > 0.2 ? residual / df : 0.5 * residual;
+  f.alpha_rad -= step;
+  return step;
+}
+
+// Solves a = phi - kappa * (c_l(a) + dcl) for every moving strip by Newton's method on the
+// polar. The start is the solution for the linear lift curve (exact below stall but for the
+// table's curvature), so attached flow converges in two or three iterations. The strips take
+// their steps in turn, one of each per round: the steps of different strips are independent, so
+// the processor overlaps their table lookups and divisions (strip after strip, it waited on
+// each). Every strip takes the very steps it would alone.
+void solve_effective_alphas(const AirfoilPolar& polar, std::span<StripFlow> flows) {
+  constexpr int kMaxIterations = 8;
+  const double slope0 = polar.lift_slope_per_rad();
+  for (StripFlow& f : flows) {
+    f.alpha_rad = (f.phi + f.kappa * (slope0 * polar.zero_lift_alpha_rad() - f.dcl)) /
+                  (1.0 + f.kappa * slope0);
+    f.converged = !f.moving;
+  }
+  for (int it = 0; it < kMaxIterations; ++it) {
+    bool all_converged = true;
+    for (StripFlow& f : flows) {
+      if (f.converged) continue;
+      f.converged = std::abs(newton_step(polar, f)) < 1e-11;
+      all_converged = all_converged && f.converged;
+    }
+    if (all_converged) break;
+  }
+}
+
+// Strip i's loads at its effective angle, into `work` and summed into `out`, with its c_l q S
+// and q S for the surface's mean c_l.
+void add_strip_loads(const SurfacePass& pass, std::size_t i, const StripFlow& f,
+                     AeroWorkspace& work, AeroLoads& out, double& cl_q_area, double& q_area) {
+  const AeroState& s = pass.state;
+  const Strip& st = pass.aircraft.strips[i];
+  const auto row = 6 * static_cast<Eigen::Index>(i);
+  const double a = f.alpha_rad;
+  const PolarPoint p = pass.polar.at(a);
+  const double cl = p.cl + f.dcl;
+  const double cd = p.cd * pass.aircraft.uncertainty.cd0;
+  const double cm = p.cm + st.dcm_dcontrol * f.delta;
+  const double q = 0.5 * s.density_kgpm3 * f.v2;
+  // Effective motion direction: the geometric one (u, w)/V turned by the induced angle.
+  const double induced = f.phi + pass.downwash_rad - a;
+  const double ci = std::cos(induced);
+  const double si = std::sin(induced);
+  const double cphi = f.u / f.speed;
+  const double sphi = f.w / f.speed;
+  const Eigen::Vector3d flow = (cphi * ci + sphi * si) * f.xc + (sphi * ci - cphi * si) * f.zc;
+  const Eigen::Vector3d lift_dir = f.yc.cross(flow);
+  Eigen::Vector3d force = q * st.area_m2 * (cl * lift_dir - cd * flow);
+  Eigen::Vector3d moment = (q * st.area_m2 * st.chord_m * cm) * f.yc;
+  if (pass.unsteady) {
+    force += f.apparent_force;
+    moment += f.apparent_moment;
+  }
+  work.strip_force_b[i] = force;
+  work.strip_moment_b[i] = moment;
+  work.strip_alpha_rad[i] = a;
+  out.force_b += force;
+  out.moment_b += f.r.cross(force) + moment;
+  work.strip_load.segment<3>(row) = force;
+  work.strip_load.segment<3>(row + 3) = moment;
+  cl_q_area += cl * q * st.area_m2;
+  q_area += q * st.area_m2;
 }
 }  // namespace
 
@@ -124,7 +275,6 @@ void compute_aero_loads(const Aircraft& aircraft, const AeroState& s,
   out.force_b.setZero();
   out.moment_b.setZero();
   out.modal_force.setZero();
-  const double cd_factor = aircraft.uncertainty.cd0;
   // Earth-down component of a body vector: the third row of the body-to-earth rotation.
   const Eigen::Vector3d down_e = s.c_eb.row(2).transpose();
   std::array<double, kMaxSurfaces> surface_cl{};
@@ -158,114 +308,16 @@ void compute_aero_loads(const Aircraft& aircraft, const AeroState& s,
       }
       out.tail_downwash_rad = downwash;
     }
+    const SurfacePass pass{aircraft, s, surf, polar, down_e, downwash, unsteady, lagging};
+    const auto first = static_cast<std::size_t>(surf.first_strip);
+    const auto count = static_cast<std::size_t>(surf.strip_count);
+    const std::span<StripFlow> flows(work.strip_flow.data() + first, count);
+    for (std::size_t j = 0; j < count; ++j) flows[j] = strip_flow(pass, first + j, work);
+    solve_effective_alphas(polar, flows);
     double cl_q_area = 0.0;
     double q_area = 0.0;
-    for (int j = surf.first_strip; j < surf.first_strip + surf.strip_count; ++j) {
-      const auto i = static_cast<std::size_t>(j);
-      const Strip& st = aircraft.strips[i];
-      const auto row = 6 * static_cast<Eigen::Index>(i);
-      const Eigen::Vector3d r = st.r_b + work.strip_motion.segment<3>(row);
-      const Eigen::Vector3d theta = work.strip_motion.segment<3>(row + 3);
-      Eigen::Vector3d v = s.v_b + s.omega_b.cross(r) + work.strip_rate.segment<3>(row);
-      if (s.wind_b != nullptr) v -= s.wind_b[i];
-      const Eigen::Vector3d xc = st.chord_b + theta.cross(st.chord_b);
-      const Eigen::Vector3d yc = st.span_b + theta.cross(st.span_b);
-      const Eigen::Vector3d zc = st.normal_b + theta.cross(st.normal_b);
-      const double u = v.dot(xc);
-      const double w = v.dot(zc);
-      const double v2 = u * u + w * w;
-      work.strip_position_b[i] = r;
-      const auto lag_row = kUnsteadyStripStates * static_cast<Eigen::Index>(i);
-      if (v2 < 1e-8) {
-        work.strip_force_b[i].setZero();
-        work.strip_moment_b[i].setZero();
-        work.strip_load.segment<6>(row).setZero();
-        if (unsteady) {
-          work.lag_input.segment<kUnsteadyStripStates>(lag_row).setZero();
-          work.lag_rate.segment<kUnsteadyStripStates>(lag_row).setZero();
-        }
-        continue;
-      }
-      const double speed = std::sqrt(v2);
-      double phi = std::atan2(w, u) - downwash;
-      double kappa = surf.induced_factor;
-      if (aircraft.aero.ground_effect) {
-        const double height = s.cg_height_m - down_e.dot(r);
-        kappa *= ground_effect_factor(height, surf.span_m);
-      }
-      const double delta =
-          st.control == Control::kNone
-              ? 0.0
-              : st.control_sign * s.controls_rad[static_cast<std::size_t>(st.control)];
-      const double dcl = st.dcl_dcontrol * delta;
-      Eigen::Vector3d apparent_force = Eigen::Vector3d::Zero();
-      Eigen::Vector3d apparent_moment = Eigen::Vector3d::Zero();
-      if (unsteady) {
-        // Circulation from the wash at the three-quarter chord (motion, elastic motion, the
-        // control's lift as its equivalent angle) through Wagner's function, and from the gust
-        // met at the leading edge through Kuessner's. The lags shift the angle the polar sees by
-        // their deficit, so settled lags give the quasi-steady angle exactly.
-        const double pitch_rate_radps = (s.omega_b + work.strip_rate.segment<3>(row + 3)).dot(yc);
-        const double gust_c4_mps = s.wind_b != nullptr ? -s.wind_b[i].dot(zc) : 0.0;
-        const double gust_le_mps = s.wind_le_b != nullptr ? -s.wind_le_b[i].dot(zc) : gust_c4_mps;
-        // The quarter-chord wash of the quasi-steady model without the gust, and the wash at the
-        // three-quarter chord (plus the strip's pitch rate times the half chord).
-        const double wash_c4_mps = speed * (phi + dcl / polar.lift_slope_per_rad()) - gust_c4_mps;
-        const UnsteadyStripSection section = unsteady_section(st);
-        UnsteadyStripInput in;
-        in.airspeed_mps = speed;
-        in.density_kgpm3 = s.density_kgpm3;
-        in.wash_34_mps =
-            three_quarter_chord_wash_mps(section, speed, 0.0, wash_c4_mps, pitch_rate_radps);
-        in.gust_mps = gust_le_mps;
-        in.pitch_rate_radps = pitch_rate_radps;
-        const UnsteadyStripRates rates = unsteady_strip_rates(
-            section, Eigen::Map<const UnsteadyStripState>(s.lags + lag_row), in);
-        work.lag_input.segment<kUnsteadyLagsWagner>(lag_row).setConstant(in.wash_34_mps);
-        work.lag_input.segment<kUnsteadyLagsKuessner>(lag_row + kUnsteadyLagsWagner)
-            .setConstant(gust_le_mps);
-        const double circulatory_mps = lagging ? rates.circulatory_wash_mps : in.wash_34_mps;
-        const double gust_mps = lagging ? rates.gust_wash_mps : gust_le_mps;
-        if (lagging)
-          work.lag_rate.segment<kUnsteadyStripStates>(lag_row) = rates.state_dot_mps2;
-        else
-          work.lag_rate.segment<kUnsteadyStripStates>(lag_row).setZero();
-        phi += ((circulatory_mps - wash_c4_mps) + (gust_mps - gust_c4_mps)) / speed;
-        // Apparent mass: the pitch-rate terms here; the accelerations' in the mass matrix.
-        const double width_m = st.area_m2 / st.chord_m;
-        apparent_force = -(rates.loads.apparent_mass_lift_npm * width_m) * zc;
-        apparent_moment = (rates.loads.pitch_moment_ea_nmpm * width_m) * yc;
-      }
-      const double a = effective_alpha(polar, phi, kappa, dcl);
-      const PolarPoint p = polar.at(a);
-      const double cl = p.cl + dcl;
-      const double cd = p.cd * cd_factor;
-      const double cm = p.cm + st.dcm_dcontrol * delta;
-      const double q = 0.5 * s.density_kgpm3 * v2;
-      // Effective motion direction: the geometric one (u, w)/V turned by the induced angle.
-      const double induced = phi + downwash - a;
-      const double ci = std::cos(induced);
-      const double si = std::sin(induced);
-      const double cphi = u / speed;
-      const double sphi = w / speed;
-      const Eigen::Vector3d flow = (cphi * ci + sphi * si) * xc + (sphi * ci - cphi * si) * zc;
-      const Eigen::Vector3d lift_dir = yc.cross(flow);
-      Eigen::Vector3d force = q * st.area_m2 * (cl * lift_dir - cd * flow);
-      Eigen::Vector3d moment = (q * st.area_m2 * st.chord_m * cm) * yc;
-      if (unsteady) {
-        force += apparent_force;
-        moment += apparent_moment;
-      }
-      work.strip_force_b[i] = force;
-      work.strip_moment_b[i] = moment;
-      work.strip_alpha_rad[i] = a;
-      out.force_b += force;
-      out.moment_b += r.cross(force) + moment;
-      work.strip_load.segment<3>(row) = force;
-      work.strip_load.segment<3>(row + 3) = moment;
-      cl_q_area += cl * q * st.area_m2;
-      q_area += q * st.area_m2;
-    }
+    for (std::size_t j = 0; j < count; ++j)
+      if (flows[j].moving) add_strip_loads(pass, first + j, flows[j], work, out, cl_q_area, q_area);
     surface_cl[k] = q_area > 0.0 ? cl_q_area / q_area : 0.0;
   }
   out.modal_force.noalias() += aircraft.strip_shapes.transpose() * work.strip_load;

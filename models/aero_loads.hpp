@@ -61,6 +61,23 @@ struct AeroLoads {
   double dynamic_pressure_pa = 0.0;
 };
 
+// A strip's flow between the steps of compute_aero_loads (which solves the induced-angle
+// equation of a surface's strips together): deformed position and section axes, the section's
+// velocity components, the angle it meets, the induced-angle factor, the control's deflection
+// and lift, the unsteady model's apparent-mass loads, and the effective angle.
+struct StripFlow {
+  Eigen::Vector3d r = Eigen::Vector3d::Zero();
+  Eigen::Vector3d xc = Eigen::Vector3d::Zero(), yc = Eigen::Vector3d::Zero(),
+                  zc = Eigen::Vector3d::Zero();
+  Eigen::Vector3d apparent_force = Eigen::Vector3d::Zero();
+  Eigen::Vector3d apparent_moment = Eigen::Vector3d::Zero();
+  double u = 0.0, w = 0.0, v2 = 0.0, speed = 0.0;
+  double phi = 0.0, kappa = 0.0, delta = 0.0, dcl = 0.0;
+  double alpha_rad = 0.0;
+  bool moving = false;  // air speed in the section plane above 1e-4 m/s
+  bool converged = false;
+};
+
 // Per-run scratch space (sized once): per-strip results for outputs and load recovery.
 struct AeroWorkspace {
   std::vector<Eigen::Vector3d> strip_force_b;
@@ -72,6 +89,7 @@ struct AeroWorkspace {
   Eigen::VectorXd strip_motion, strip_rate, strip_load;
   // Unsteady model: each lag state's input (the value it settles to) and its derivative.
   Eigen::VectorXd lag_input, lag_rate;
+  std::vector<StripFlow> strip_flow;
   void resize(std::size_t n_strips, Eigen::Index n_lags = 0);
 };
 
