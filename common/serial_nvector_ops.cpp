@@ -99,32 +99,17 @@ void abs_value(N_Vector x, N_Vector z) {
 }
 
 // z = sum_k c_k X_k as SUNDIALS' fallback for a vector without the fused operation computes it:
-// z = c_0 X_0, then z += c_k X_k for k = 1, 2, ... One pass over the entries when z is none of
-// X_1, X_2, ... (each entry then sees the same operations in the same order).
+// z = c_0 X_0, then z += c_k X_k for k = 1, 2, ..., a pass over the entries per term (so that
+// the loops vectorise; each entry sees the same operations in the same order, also when z is one
+// of the X_k).
 int linear_combination(int nvec, sunrealtype* c, N_Vector* X, N_Vector z) {
-  bool z_is_a_later_term = false;
-  for (int k = 1; k < nvec; ++k) z_is_a_later_term = z_is_a_later_term || X[k] == z;
-  if (z_is_a_later_term) {
-    scale(c[0], X[0], z);
-    for (int k = 1; k < nvec; ++k) linear_sum(c[k], X[k], 1.0, z, z);
-    return 0;
-  }
   double* zd = data(z);
   const Index n = length(z);
-  const double* x0 = data(X[0]);
-  if (nvec == 1) {
-    for (Index i = 0; i < n; ++i) zd[i] = c[0] * x0[i];
-    return 0;
-  }
-  if (nvec == 2) {
-    const double* x1 = data(X[1]);
-    for (Index i = 0; i < n; ++i) zd[i] = c[0] * x0[i] + c[1] * x1[i];
-    return 0;
-  }
-  for (Index i = 0; i < n; ++i) {
-    double s = c[0] * x0[i];
-    for (int k = 1; k < nvec; ++k) s += c[k] * data(X[k])[i];
-    zd[i] = s;
+  scale(c[0], X[0], z);
+  for (int k = 1; k < nvec; ++k) {
+    const double ck = c[k];
+    const double* xk = data(X[k]);
+    for (Index i = 0; i < n; ++i) zd[i] += ck * xk[i];
   }
   return 0;
 }
