@@ -4,7 +4,8 @@
 // sums, the fused linear combinations of the BDF predictor and corrector) took about 45 % of a
 // Riccati solve of 196 unknowns (docs/iqc.md, Measurements). The replacements compute the same
 // quantities; sums are accumulated in four interleaved partial sums, so the last bits differ
-// from SUNDIALS' loops (the results are still deterministic).
+// from SUNDIALS' loops (the results are still deterministic). The simulator's integrator uses
+// common/serial_nvector_ops.hpp instead, which keeps SUNDIALS' bits for the operations it needs.
 #include <nvector/nvector_serial.h>
 
 namespace hale::iqc {

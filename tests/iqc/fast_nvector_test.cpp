@@ -5,20 +5,17 @@
 //   and the linear sum where both products are exact (coefficients 0, +-1, powers of two), in
 //   every special path of SUNDIALS' N_VLinearSum and in place;
 // - within rounding, entry by entry: the linear sum with other coefficients, the fused linear
-//   combination and scale-add-multi. In the x86-64-v3 build GCC contracts a x + b y into a fused
-//   multiply-add (C++ is compiled with -ffp-contract=fast by default), while the distribution's
-//   SUNDIALS (baseline x86-64, no FMA) rounds both products; and for a = +-b SUNDIALS computes
-//   a (x +- y). Both results lie within 2 u sum |c_k x_k| of the exact value (u = 2^-53; checked
-//   against long double), so they differ by at most 4 u sum |c_k x_k| (gamma_k for k terms);
+//   combination and scale-add-multi: for a = +-b SUNDIALS computes a (x +- y), and its fused
+//   linear combination sums in another order. Both results lie within 2 u sum |c_k x_k| of the
+//   exact value (u = 2^-53; checked against long double), so they differ by at most 4 u sum |c_k
+//   x_k| (gamma_k for k terms);
 // - sums (dot product, the weighted norms, l1 norm, the local squared sums, dot-prod-multi): the
 //   kernels sum in four interleaved partial sums, SUNDIALS in one, so the last bits differ; both
 //   are checked against a long double sum to the worst-case bound of recursive summation,
 //   gamma_k sum |t_i| with k = n (SUNDIALS) or n/4 + 3 (four partial sums), and against each
 //   other to the sum of the two. For n <= 3 the four-way sum is the sequential one: bit-identical.
-// The header of fast_nvector.hpp says only the sums differ; the FMA contraction makes the
-// element-wise multiply-adds differ too (in 15 % of the entries of a general linear sum, by one
-// rounding): DISABLED_MultiplyAddKernelsAreBitIdentical states the header's claim and fails in
-// this build; it passes with iqc/fast_nvector.cpp compiled with -ffp-contract=off (checked).
+// The header of fast_nvector.hpp says only the sums differ: MultiplyAddKernelsAreBitIdentical
+// checks it for the multiply-adds, which holds since the project compiles with -ffp-contract=off.
 #include "iqc/fast_nvector.hpp"
 
 #include <gtest/gtest.h>
@@ -366,14 +363,12 @@ TEST_F(FastNVector, MultiplyAddKernelsAgreeWithinRounding) {
       rc.worst);
 }
 
-// The claim of fast_nvector.hpp that only the sums differ from SUNDIALS. Fails in the x86-64-v3
-// build (the default where the machine runs it): GCC contracts a x + b y into a fused
-// multiply-add there (-ffp-contract=fast is GCC's default for C++), which rounds once where
-// SUNDIALS rounds twice. Passes with -DHALE_X86_64_V3=OFF (no FMA instructions) or with
-// -ffp-contract=off on iqc/fast_nvector.cpp. Kept disabled: the results are within rounding
-// (MultiplyAddKernelsAgreeWithinRounding) and deterministic for a build; the header or the build
-// flag is what to change.
-TEST_F(FastNVector, DISABLED_MultiplyAddKernelsAreBitIdentical) {
+// The claim of fast_nvector.hpp that only the sums differ from SUNDIALS, for a general linear sum
+// (the path where SUNDIALS rounds both products) and scale-add-multi. It holds because the
+// project compiles without contracted multiply-adds (-ffp-contract=off, CMakeLists.txt): GCC's
+// default for C++ contracts a x + b y into one fused multiply-add in the x86-64-v3 build, which
+// rounds once where SUNDIALS rounds twice, and this test failed then.
+TEST_F(FastNVector, MultiplyAddKernelsAreBitIdentical) {
   const sunindextype n = 196;
   const Vector proto = prototype(n);
   Pair x(sundials.ctx, n, proto.get()), y(sundials.ctx, n, proto.get()),
