@@ -215,7 +215,13 @@ GainEnvelope gain_envelope(const iqc::LtvSystem& system, const std::vector<int>&
     const Eigen::MatrixXd cy = rows_cols(s.C, outputs, all(n));
     return std::sqrt(std::max(top_eigenvalue(cy * P * cy.transpose()), 0.0));
   };
+  env.gramian_integral = Eigen::MatrixXd::Zero(n, n);
+  double last_t = t0_s;
+  Eigen::MatrixXd last_w = W;
   const auto observer = [&](double t, const Eigen::MatrixXd& P) {
+    env.gramian_integral += 0.5 * (t - last_t) * (P + last_w);
+    last_t = t;
+    last_w = P;
     const double v = value(t, P);
     if (v > env.max_gain) {
       env.max_gain = v;

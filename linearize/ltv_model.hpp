@@ -67,6 +67,9 @@ struct GainEnvelope {
   double max_gain = 0.0;
   double max_gain_time_s = 0.0;
   double final_gain = 0.0;
+  // The integral of W over [t0, T] (trapezoidal over the integrator's steps): the correlation of
+  // the state responses to unit-energy inputs over the horizon, which a POD decomposes.
+  Eigen::MatrixXd gramian_integral;
 };
 GainEnvelope gain_envelope(const iqc::LtvSystem& system, const std::vector<int>& inputs,
                            const std::vector<int>& outputs, double t0_s, double tf_s,

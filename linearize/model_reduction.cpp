@@ -7,6 +7,7 @@
 #include <cctype>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <map>
 #include <set>
 
@@ -20,6 +21,37 @@ const std::set<std::string>& rigid_states() {
                                           "pitch_rad", "yaw_rad", "u_b_mps", "v_b_mps",
                                           "w_b_mps",   "p_radps", "q_radps", "r_radps"};
   return s;
+}
+
+// The unsteady aerodynamic lags: one group per surface and lag, over the strips or their shapes
+// ("wing_strip07_wagner_lag_1_mps", "wing_shape02_wagner_lag_1_mps" -> "wing wagner_lag_1": one
+// time constant per group); "" for other states.
+std::string lag_group(const std::string& s) {
+  for (const char* tag : {"_strip", "_shape"}) {
+    const auto at = s.find(tag);
+    if (at == std::string::npos || s.size() <= at + 9 ||
+        !std::isdigit(static_cast<unsigned char>(s[at + 6])) ||
+        !std::isdigit(static_cast<unsigned char>(s[at + 7])) || s[at + 8] != '_')
+      continue;
+    std::string lag = s.substr(at + 9);
+    if (const auto unit = lag.rfind("_mps"); unit != std::string::npos && unit + 4 == lag.size())
+      lag.resize(unit);
+    return s.substr(0, at) + " " + lag;
+  }
+  return "";
+}
+
+bool is_lag_state(const std::string& name) {
+  const auto dot = name.find('.');
+  return !lag_group(dot == std::string::npos ? name : name.substr(dot + 1)).empty();
+}
+
+// "plant.wingsym_strip03_wagner_lag_1_mps", shape 0 -> "plant.wingsym_shape01_wagner_lag_1_mps".
+std::string shape_name(const std::string& strip_state, int shape) {
+  const auto at = strip_state.find("_strip");
+  char number[32];
+  std::snprintf(number, sizeof number, "_shape%02d_", shape + 1);
+  return strip_state.substr(0, at) + number + strip_state.substr(at + 9);
 }
 
 // "plant.eta3_dot" -> "plant mode 3"; "law.veas_filter_2" -> "law veas_filter"; rigid -> "".
@@ -37,17 +69,7 @@ std::string group_of(const std::string& name) {
   }
   for (const char* a : {"elevator", "aileron", "rudder"})
     if (s.rfind(a, 0) == 0) return pre + a + " actuator";
-  // The unsteady aerodynamic lags: one group per surface and lag, over the strips
-  // ("wing_strip07_wagner_lag_1_mps" -> "wing wagner_lag_1": one time constant per group).
-  if (const auto strip = s.find("_strip"); strip != std::string::npos && s.size() > strip + 9 &&
-                                           std::isdigit(static_cast<unsigned char>(s[strip + 6])) &&
-                                           std::isdigit(static_cast<unsigned char>(s[strip + 7])) &&
-                                           s[strip + 8] == '_') {
-    std::string lag = s.substr(strip + 9);
-    if (const auto unit = lag.rfind("_mps"); unit != std::string::npos && unit + 4 == lag.size())
-      lag.resize(unit);
-    return pre + s.substr(0, strip) + " " + lag;
-  }
+  if (const std::string lag = lag_group(s); !lag.empty()) return pre + lag;
   if (s.rfind("sensor_", 0) == 0) {
     const auto f = s.find("_filtered");
     return pre + s.substr(7, f - 7) + " sensor filter";
@@ -168,6 +190,65 @@ ReductionPlan plan_reduction(const LtvModel& model, int order) {
   ReductionPlan plan = pick_groups(model, groups, order, false);
   if (!stable_at_every_time(model, plan.fast)) plan = pick_groups(model, groups, order, true);
   return plan;
+}
+
+std::vector<LagShapes> lag_shapes(const LtvModel& model, const Eigen::MatrixXd& gramian,
+                                  double relative_energy) {
+  const StateSpace& m0 = model.models.front();
+  HALE_DEMAND(gramian.rows() == m0.nx() && gramian.cols() == m0.nx(), "a Gramian of the model");
+  std::vector<LagShapes> out;
+  for (const StateGroup& g : state_groups(model)) {
+    if (g.states.size() < 2 ||
+        !is_lag_state(m0.state_names[static_cast<std::size_t>(g.states.front())]))
+      continue;
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(sub(gramian, g.states, g.states));
+    LagShapes s{g.name, g.states, es.eigenvectors().rowwise().reverse(), es.eigenvalues().reverse(),
+                0};
+    const double top = std::max(s.energy(0), 0.0);
+    while (s.kept < s.energy.size() && s.energy(s.kept) >= relative_energy * top) ++s.kept;
+    s.kept = std::max(s.kept, 1);
+    const Eigen::MatrixXd minor = s.shapes.rightCols(s.shapes.cols() - s.kept);
+    for (const auto& m : model.models)
+      if (!stable_block(minor.transpose() * sub(m.a, g.states, g.states) * minor))
+        s.kept = static_cast<int>(g.states.size());
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+LtvModel project_lag_shapes(const LtvModel& model, const std::vector<LagShapes>& shapes) {
+  if (shapes.empty()) return model;
+  LtvModel out;
+  out.time_s = model.time_s;
+  std::vector<bool> minor(static_cast<std::size_t>(model.models.front().nx()), false);
+  for (const LagShapes& s : shapes)
+    for (std::size_t k = static_cast<std::size_t>(s.kept); k < s.states.size(); ++k)
+      minor[static_cast<std::size_t>(s.states[k])] = true;
+  std::vector<int> slow, fast;
+  for (std::size_t i = 0; i < minor.size(); ++i)
+    (minor[i] ? fast : slow).push_back(static_cast<int>(i));
+  for (const StateSpace& m : model.models) {
+    // x = T z with T block diagonal and orthogonal: T' A T, T' B, C T, group by group.
+    StateSpace t = m;
+    for (const LagShapes& s : shapes) {
+      const Eigen::MatrixXd& v = s.shapes;
+      for (Eigen::MatrixXd* x : {&t.a, &t.b}) {
+        const Eigen::MatrixXd r = v.transpose() * rows(*x, s.states);
+        for (std::size_t k = 0; k < s.states.size(); ++k)
+          x->row(s.states[k]) = r.row(static_cast<Eigen::Index>(k));
+      }
+      for (Eigen::MatrixXd* x : {&t.a, &t.c}) {
+        const Eigen::MatrixXd c = cols(*x, s.states) * v;
+        for (std::size_t k = 0; k < s.states.size(); ++k)
+          x->col(s.states[k]) = c.col(static_cast<Eigen::Index>(k));
+      }
+      for (std::size_t k = 0; k < s.states.size(); ++k)
+        t.state_names[static_cast<std::size_t>(s.states[k])] =
+            shape_name(m.state_names[static_cast<std::size_t>(s.states[k])], static_cast<int>(k));
+    }
+    out.models.push_back(residualise(t, slow, fast));
+  }
+  return out;
 }
 
 StateSpace residualise(const StateSpace& m, const std::vector<int>& slow,

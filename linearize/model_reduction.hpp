@@ -8,6 +8,8 @@
 // physical blocks (one flexible mode, one actuator, one sensor filter, one Pade delay, one law
 // filter); they are residualised fastest first (largest |eigenvalue| of their own block) until the
 // order is reached. Integrators and the rigid-body states are never residualised.
+#include <Eigen/Core>
+
 #include <string>
 #include <vector>
 
@@ -35,6 +37,33 @@ struct ReductionPlan {
 
 // Residualises groups, fastest first, while the order exceeds `order`.
 ReductionPlan plan_reduction(const LtvModel& model, int order);
+
+// Spanwise shapes of the unsteady lag groups. The lags of one group (one surface, symmetry and
+// lag over the strips) follow the strips' washes, which are combinations of a few motions (heave,
+// pitch, the first bending modes, the gust): the group's states stay close to a few spanwise
+// shapes. A group's shapes are the eigenvectors of its block of a Gramian of the model (the
+// energy of the states' responses to unit-energy inputs), most energetic first; x_g = V_g z_g
+// with V_g constant and orthogonal is a state transformation valid at every grid time of an LTV
+// model (no dV/dt term). The shapes past the kept ones are residualised, which keeps the
+// steady-state gain exact, as residualise() does.
+struct LagShapes {
+  std::string group;
+  std::vector<int> states;  // the group's states in the model
+  Eigen::MatrixXd shapes;   // columns: orthonormal shapes, most energetic first
+  Eigen::VectorXd energy;   // the Gramian's eigenvalue of each shape
+  int kept = 0;             // the leading shapes kept as states
+};
+
+// A shape is kept while its energy is at least `relative_energy` times the group's largest.
+// Groups whose residualised shapes would not be stable at every grid time keep every shape.
+// None for a model without lag states.
+std::vector<LagShapes> lag_shapes(const LtvModel& model, const Eigen::MatrixXd& gramian,
+                                  double relative_energy);
+
+// The model with each group's lags replaced by its kept shapes (the others residualised), states
+// named "plant.wingsym_shape01_wagner_lag_1_mps" (one group per surface, symmetry and lag, as the
+// strips' lags). The model itself without shapes.
+LtvModel project_lag_shapes(const LtvModel& model, const std::vector<LagShapes>& shapes);
 
 StateSpace residualise(const StateSpace& model, const std::vector<int>& slow,
                        const std::vector<int>& fast);

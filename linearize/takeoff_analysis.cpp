@@ -1,5 +1,6 @@
 #include "linearize/takeoff_analysis.hpp"
 
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -147,26 +148,41 @@ TakeoffAnalysis analyse_takeoff(const sim::Scenario& sc, const TakeoffAnalysisSe
   for (const auto& m : r.loop_full.models) r.loop.models.push_back(m.keep_states(kept));
 
   const int n = r.loop.models.front().nx();
+  const int d_in = r.loop.models.front().input(r.wind.channel_name);
+  const int w_in = r.loop.models.front().input(loop_channel::kW);
+  const int e_out = r.loop.models.front().output(loop_channel::kE);
   if (settings.order > 0 && settings.order < n) {
-    r.plan = plan_reduction(r.loop, settings.order);
+    if (dyn.layout().aero_lag_count() > 0) {
+      const GainEnvelope g =
+          gain_envelope(to_ltv_system(r.loop), {w_in, d_in}, {e_out}, r.t0_s, r.tf_s);
+      if (!g.ok) {
+        r.reason = "lag shapes: " + g.reason;
+        return r;
+      }
+      r.lag_shapes = lag_shapes(r.loop, g.gramian_integral, settings.lag_shape_energy);
+    }
+    const LtvModel shaped = project_lag_shapes(r.loop, r.lag_shapes);
+    r.plan = plan_reduction(shaped, settings.order);
+    r.reduced = residualise(shaped, r.plan);
   } else {
     r.plan.requested_order = settings.order;
     for (int i = 0; i < n; ++i) r.plan.slow.push_back(i);
     r.plan.achieved_order = n;
+    r.reduced = r.loop;
   }
-  r.reduced = residualise(r.loop, r.plan);
 
   const iqc::LtvSystem full_sys = to_ltv_system(r.loop);
   const iqc::LtvSystem red_sys = to_ltv_system(r.reduced);
-  const int d_in = r.loop.models.front().input(r.wind.channel_name);
-  const int e_out = r.loop.models.front().output(loop_channel::kE);
   r.nominal_gain = final_time_gain(red_sys, {d_in}, {e_out}, r.t0_s, r.tf_s);
   r.nominal_gain_full = final_time_gain(full_sys, {d_in}, {e_out}, r.t0_s, r.tf_s);
-  if (!r.plan.fast.empty()) {
-    const int w_in = r.loop.models.front().input(loop_channel::kW);
-    r.reduction = reduction_error(r.loop, r.reduced, {w_in, d_in}, {e_out}, r.t0_s, r.tf_s);
-    r.reduction_d = reduction_error(r.loop, r.reduced, {d_in}, {e_out}, r.t0_s, r.tf_s);
-    r.reduction_w = reduction_error(r.loop, r.reduced, {w_in}, {e_out}, r.t0_s, r.tf_s);
+  if (r.reduced.models.front().nx() < n) {
+    // Independent Gramian integrations, each deterministic on its own: run side by side.
+    const std::array<std::vector<int>, 3> inputs = {{{w_in, d_in}, {d_in}, {w_in}}};
+    const std::array<ReductionError*, 3> errors = {&r.reduction, &r.reduction_d, &r.reduction_w};
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int k = 0; k < 3; ++k)
+      *errors[static_cast<std::size_t>(k)] = reduction_error(
+          r.loop, r.reduced, inputs[static_cast<std::size_t>(k)], {e_out}, r.t0_s, r.tf_s);
     const int v_out = r.loop.models.front().output(loop_channel::kV);
     const std::size_t last = r.grid.size() - 1;
     for (std::size_t k : {std::size_t{0}, last / 2, last})
@@ -236,6 +252,16 @@ nlohmann::json summary_json(const TakeoffAnalysis& a, const TakeoffAnalysisSetti
                     {"d_to_e", channel_error(a.reduction_d)},
                     {"w_to_e", channel_error(a.reduction_w)},
                     {"w_to_v_frozen_relative_hinf", a.v_error_frozen}};
+  if (!a.lag_shapes.empty()) {
+    nlohmann::json shapes = nlohmann::json::array();
+    for (const LagShapes& g : a.lag_shapes)
+      shapes.push_back(
+          {{"group", g.group},
+           {"states", g.states.size()},
+           {"kept_shapes", g.kept},
+           {"energy", std::vector<double>(g.energy.data(), g.energy.data() + g.energy.size())}});
+    j["reduction"]["lag_shapes"] = shapes;
+  }
   j["nominal_gain"] = {{"analysis_model_m_per_unit_d", a.nominal_gain.gain},
                        {"unreduced_m_per_unit_d", a.nominal_gain_full.gain},
                        {"bound_m", a.nominal_gain.gain * a.wind.l2_norm},

@@ -42,6 +42,9 @@ struct TakeoffAnalysisSettings {
   // factors along it: the model the parameter channels give when closed (the takeoff flown at
   // the factors themselves lies a little apart, docs/linearize.md).
   bool reference_trajectory = false;
+  // Spanwise shapes of the unsteady lag groups (model_reduction.hpp, lag_shapes) kept when the
+  // model is reduced: those with at least this fraction of their group's largest energy.
+  double lag_shape_energy = 1e-3;
 };
 
 struct TakeoffAnalysis {
@@ -59,15 +62,16 @@ struct TakeoffAnalysis {
   LtvModel loop;       // the states the channels need
   std::vector<std::string> removed_states;
   std::vector<ParameterChannel> parameters;  // as in the loop, in the order of the settings
-  ReductionPlan plan;
-  LtvModel reduced;              // the analysis model written for the IQC engine
-  ReductionError reduction;      // [w; d] -> e
-  ReductionError reduction_d;    // d -> e, the nominal channel
-  ReductionError reduction_w;    // w -> e
-  double v_error_frozen = 0.0;   // w -> v, frozen at t0, mid-horizon and T (largest)
-  GainResult nominal_gain;       // d -> e(T) of the analysis model, Gramian value
-  GainResult nominal_gain_full;  // of the unreduced model
-  double linearisation_s = 0.0;  // wall time of step 2
+  std::vector<LagShapes> lag_shapes;         // of the unsteady model, when reduced
+  ReductionPlan plan;                        // on the model with the lag shapes
+  LtvModel reduced;                          // the analysis model written for the IQC engine
+  ReductionError reduction;                  // [w; d] -> e
+  ReductionError reduction_d;                // d -> e, the nominal channel
+  ReductionError reduction_w;                // w -> e
+  double v_error_frozen = 0.0;               // w -> v, frozen at t0, mid-horizon and T (largest)
+  GainResult nominal_gain;                   // d -> e(T) of the analysis model, Gramian value
+  GainResult nominal_gain_full;              // of the unreduced model
+  double linearisation_s = 0.0;              // wall time of step 2
   double total_s = 0.0;
 };
 

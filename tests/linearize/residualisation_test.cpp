@@ -253,5 +253,77 @@ TEST(Residualisation, GroupsWhoseJointBlockIsUnstableAreNotBothResidualised) {
   EXPECT_EQ(plan.achieved_order, 2);
 }
 
+// A lag group of six strips with one time constant (A_gg = -3 I), driven by a rigid state q and
+// the input u through the spanwise shapes p and r: x_g = p x_p + r x_r with x_p' = -3 x_p + q,
+// x_r' = -3 x_r + u exactly, so its states span two shapes. The Gramian's group block has rank
+// two, two shapes are kept, and the projected model (3 states) has the full model's frequency
+// response at every frequency (the residualised shapes are never excited: exact, not only at DC).
+LtvModel low_rank_lag_model(const Eigen::VectorXd& input_over_group) {
+  constexpr int kStrips = 6;
+  const Eigen::VectorXd p = Eigen::VectorXd::LinSpaced(kStrips, 1.0, 2.0);
+  StateSpace m;
+  m.a = -3.0 * Eigen::MatrixXd::Identity(kStrips + 1, kStrips + 1);
+  m.a(0, 0) = -1.0;
+  m.a.block(1, 0, kStrips, 1) = p;
+  m.b = Eigen::MatrixXd::Zero(kStrips + 1, 1);
+  m.b(0, 0) = 1.0;
+  m.b.block(1, 0, kStrips, 1) = input_over_group;
+  m.c = Eigen::MatrixXd::Ones(1, kStrips + 1);
+  m.c(0, 3) = -2.0;
+  m.d = Eigen::MatrixXd::Zero(1, 1);
+  m.state_names = {"plant.q_radps"};
+  for (int j = 0; j < kStrips; ++j)
+    m.state_names.push_back("plant.wingsym_strip0" + std::to_string(j + 1) + "_wagner_lag_1_mps");
+  m.input_names = {"u"};
+  m.output_names = {"y"};
+  LtvModel model;
+  model.time_s = {0.0, 5.0};
+  model.models = {m, m};
+  return model;
+}
+
+TEST(LagShapes, ProjectionIsExactOnALowRankGroup) {
+  const Eigen::VectorXd r = (Eigen::VectorXd(6) << 0.5, -1.0, 0.0, 2.0, 1.0, -0.5).finished();
+  const LtvModel model = low_rank_lag_model(r);
+  const GainEnvelope g = gain_envelope(to_ltv_system(model), {0}, {0}, 0.0, 5.0);
+  ASSERT_TRUE(g.ok) << g.reason;
+  const std::vector<LagShapes> shapes = lag_shapes(model, g.gramian_integral, 1e-8);
+  ASSERT_EQ(shapes.size(), 1u);
+  EXPECT_EQ(shapes.front().group, "plant wingsym wagner_lag_1");
+  EXPECT_EQ(shapes.front().kept, 2);
+  EXPECT_LT(shapes.front().energy(2), 1e-10 * shapes.front().energy(0));
+  const LtvModel projected = project_lag_shapes(model, shapes);
+  const StateSpace& full = model.models.front();
+  const StateSpace& reduced = projected.models.front();
+  ASSERT_EQ(reduced.nx(), 3);
+  EXPECT_EQ(reduced.state_names[1], "plant.wingsym_shape01_wagner_lag_1_mps");
+  EXPECT_EQ(state_groups(projected).back().name, "plant wingsym wagner_lag_1");
+  for (double w : {0.0, 0.1, 1.0, 3.0, 10.0, 100.0}) {
+    const std::complex<double> gf = full.response({0.0, w})(0, 0);
+    const std::complex<double> gr = reduced.response({0.0, w})(0, 0);
+    EXPECT_LT(std::abs(gf - gr), 1e-9 * std::abs(gf)) << "at " << w << " rad/s";
+  }
+}
+
+// With one shape kept of a group whose input excites every shape, the residualised shapes keep
+// the steady-state gain exact (the Schur complement identity, as for residualise) while the
+// response at higher frequency differs.
+TEST(LagShapes, ResidualisedShapesKeepTheSteadyStateGain) {
+  const Eigen::VectorXd r = (Eigen::VectorXd(6) << 3.0, -1.0, 0.2, 2.0, 1.0, -0.5).finished();
+  const LtvModel model = low_rank_lag_model(r);
+  const GainEnvelope g = gain_envelope(to_ltv_system(model), {0}, {0}, 0.0, 5.0);
+  ASSERT_TRUE(g.ok) << g.reason;
+  const std::vector<LagShapes> shapes = lag_shapes(model, g.gramian_integral, 0.5);
+  ASSERT_EQ(shapes.size(), 1u);
+  ASSERT_EQ(shapes.front().kept, 1);
+  const StateSpace& full = model.models.front();
+  const StateSpace& reduced = project_lag_shapes(model, shapes).models.front();
+  ASSERT_EQ(reduced.nx(), 2);
+  const Eigen::MatrixXd dc_full = dc_gain(full), dc_reduced = dc_gain(reduced);
+  EXPECT_NEAR(dc_reduced(0, 0), dc_full(0, 0), kDcRelTol * std::abs(dc_full(0, 0)));
+  EXPECT_GT(std::abs(full.response({0.0, 3.0})(0, 0) - reduced.response({0.0, 3.0})(0, 0)),
+            1e-3 * std::abs(full.response({0.0, 3.0})(0, 0)));
+}
+
 }  // namespace
 }  // namespace hale::linearize

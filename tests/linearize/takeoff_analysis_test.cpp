@@ -4,12 +4,14 @@
 // - the reduced model's response to test inputs stays within the reported error envelope of the
 //   full model's response (simulations against the Gramian bound);
 // - the wind scaling covers every gust of the campaign (time-domain quadrature of the gusts);
-// - the IQC bound of the unreduced export agrees with the order-12 model's within 1 %.
+// - the IQC bound of the unreduced export agrees with the order-12 model's within 1 %;
+// - the unsteady model projected onto its lag shapes follows the full model (simulations).
 #include "linearize/takeoff_analysis.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "iqc/analysis.hpp"
@@ -144,6 +146,49 @@ TEST(TakeoffAnalysis, ReducedResponseStaysWithinTheReportedError) {
     EXPECT_LE(worst, bound * (1.0 + 1e-6))
         << "w " << c.w_amplitude_rad << ", d " << c.d_amplitude_mps;
     EXPECT_GT(rf.outputs.col(e).cwiseAbs().maxCoeff(), 0.0);
+  }
+}
+
+// The unsteady model's lag groups projected onto their spanwise shapes (order 44 of 129: the
+// shapes alone, no other group residualised): the projected model's e, simulated, follows the
+// full model's for a 1 - cos gust and a doublet on the disk input within 1 % of its peak.
+TEST(TakeoffAnalysis, LagShapesOfTheUnsteadyModelKeepItsResponse) {
+  TakeoffAnalysisSettings s;
+  s.order = 44;
+  s.wind.campaign_file = campaign_for_scenario(takeoff_file());
+  const TakeoffAnalysis a = analyse_takeoff(
+      sim::load_scenario(takeoff_file(), {{"aircraft.aerodynamics.unsteady", "true"}}), s);
+  ASSERT_TRUE(a.ok) << a.reason;
+  ASSERT_FALSE(a.lag_shapes.empty());
+  EXPECT_EQ(a.loop.models.front().nx(), 129);
+  EXPECT_LE(a.reduced.models.front().nx(), 44);
+  EXPECT_TRUE(a.plan.fast.empty()) << "only the shapes reduce the model";
+  const int w = a.loop.models.front().input(loop_channel::kW);
+  const int d = a.loop.models.front().input(a.wind.channel_name);
+  const int e = a.loop.models.front().output(loop_channel::kE);
+  std::vector<double> times;
+  for (int k = 0; k <= 1000; ++k) times.push_back(a.t0_s + 0.01 * k);
+  const iqc::LtvSystem full = to_ltv_system(a.loop), reduced = to_ltv_system(a.reduced);
+  for (const bool gust : {true, false}) {
+    const auto input = [&](double t) {
+      Eigen::VectorXd u = Eigen::VectorXd::Zero(2);
+      if (gust)
+        u(d) = 0.5 * one_minus_cos(t, 8.0, 3.0);
+      else
+        u(w) = 0.02 * doublet(t, 6.0, 1.0);
+      return u;
+    };
+    LinearSimulationOptions so;
+    so.breakpoints = {6.0, 7.0, 8.0};
+    const LinearResponse rf = simulate_linear(full, input, times, so);
+    const LinearResponse rr = simulate_linear(reduced, input, times, so);
+    ASSERT_TRUE(rf.ok && rr.ok);
+    const double peak = rf.outputs.col(e).cwiseAbs().maxCoeff();
+    const double worst = (rf.outputs.col(e) - rr.outputs.col(e)).cwiseAbs().maxCoeff();
+    EXPECT_GT(peak, 0.0);
+    EXPECT_LT(worst, 0.01 * peak) << (gust ? "gust" : "doublet");
+    std::printf("[ measured ] lag shapes, %s: largest |e_full - e_shapes| %.3g of peak %.3g m\n",
+                gust ? "gust" : "doublet", worst, peak);
   }
 }
 
