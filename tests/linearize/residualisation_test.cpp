@@ -282,7 +282,7 @@ LtvModel low_rank_lag_model(const Eigen::VectorXd& input_over_group) {
   return model;
 }
 
-TEST(LagShapes, ProjectionIsExactOnALowRankGroup) {
+TEST(LagShapeReduction, ProjectionIsExactOnALowRankGroup) {
   const Eigen::VectorXd r = (Eigen::VectorXd(6) << 0.5, -1.0, 0.0, 2.0, 1.0, -0.5).finished();
   const LtvModel model = low_rank_lag_model(r);
   const GainEnvelope g = gain_envelope(to_ltv_system(model), {0}, {0}, 0.0, 5.0);
@@ -308,7 +308,7 @@ TEST(LagShapes, ProjectionIsExactOnALowRankGroup) {
 // With one shape kept of a group whose input excites every shape, the residualised shapes keep
 // the steady-state gain exact (the Schur complement identity, as for residualise) while the
 // response at higher frequency differs.
-TEST(LagShapes, ResidualisedShapesKeepTheSteadyStateGain) {
+TEST(LagShapeReduction, ResidualisedShapesKeepTheSteadyStateGain) {
   const Eigen::VectorXd r = (Eigen::VectorXd(6) << 3.0, -1.0, 0.2, 2.0, 1.0, -0.5).finished();
   const LtvModel model = low_rank_lag_model(r);
   const GainEnvelope g = gain_envelope(to_ltv_system(model), {0}, {0}, 0.0, 5.0);
@@ -317,7 +317,8 @@ TEST(LagShapes, ResidualisedShapesKeepTheSteadyStateGain) {
   ASSERT_EQ(shapes.size(), 1u);
   ASSERT_EQ(shapes.front().kept, 1);
   const StateSpace& full = model.models.front();
-  const StateSpace& reduced = project_lag_shapes(model, shapes).models.front();
+  const LtvModel projected = project_lag_shapes(model, shapes);
+  const StateSpace& reduced = projected.models.front();
   ASSERT_EQ(reduced.nx(), 2);
   const Eigen::MatrixXd dc_full = dc_gain(full), dc_reduced = dc_gain(reduced);
   EXPECT_NEAR(dc_reduced(0, 0), dc_full(0, 0), kDcRelTol * std::abs(dc_full(0, 0)));

@@ -149,19 +149,19 @@ TEST(TakeoffAnalysis, ReducedResponseStaysWithinTheReportedError) {
   }
 }
 
-// The unsteady model's lag groups projected onto their spanwise shapes (order 44 of 129: the
+// The unsteady model's lag groups projected onto their spanwise shapes (order 45 of 129: the
 // shapes alone, no other group residualised): the projected model's e, simulated, follows the
 // full model's for a 1 - cos gust and a doublet on the disk input within 1 % of its peak.
 TEST(TakeoffAnalysis, LagShapesOfTheUnsteadyModelKeepItsResponse) {
   TakeoffAnalysisSettings s;
-  s.order = 44;
+  s.order = 45;
   s.wind.campaign_file = campaign_for_scenario(takeoff_file());
   const TakeoffAnalysis a = analyse_takeoff(
       sim::load_scenario(takeoff_file(), {{"aircraft.aerodynamics.unsteady", "true"}}), s);
   ASSERT_TRUE(a.ok) << a.reason;
   ASSERT_FALSE(a.lag_shapes.empty());
   EXPECT_EQ(a.loop.models.front().nx(), 129);
-  EXPECT_LE(a.reduced.models.front().nx(), 44);
+  EXPECT_EQ(a.reduced.models.front().nx(), 45);
   EXPECT_TRUE(a.plan.fast.empty()) << "only the shapes reduce the model";
   const int w = a.loop.models.front().input(loop_channel::kW);
   const int d = a.loop.models.front().input(a.wind.channel_name);
