@@ -18,29 +18,17 @@
 #include <vector>
 
 #include "common/random.hpp"
+#include "tests/support/sundials_vectors.hpp"
 
 namespace hale {
 namespace {
 
-struct ContextHolder {
-  SUNContext ctx = nullptr;
-  ContextHolder() { SUNContext_Create(nullptr, &ctx); }
-  ~ContextHolder() { SUNContext_Free(&ctx); }
-  ContextHolder(const ContextHolder&) = delete;
-  ContextHolder& operator=(const ContextHolder&) = delete;
-};
-struct VectorFree {
-  void operator()(N_Vector v) const { N_VDestroy(v); }
-};
-using Vector = std::unique_ptr<_generic_N_Vector, VectorFree>;
-
-bool same_bits(double a, double b) {
-  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
-}
+using testing::same_bits;
+using testing::Vector;
 
 class SerialNVectorOps : public ::testing::Test {
  protected:
-  ContextHolder sundials;
+  testing::SundialsContext sundials;
   RandomEngine rng = make_engine(777, 0, RandomStream::kSampling);
   std::vector<Vector> keep;  // every vector made, destroyed with the test
 

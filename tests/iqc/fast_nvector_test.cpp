@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "common/random.hpp"
+#include "tests/support/sundials_vectors.hpp"
 
 namespace hale::iqc {
 namespace {
@@ -40,24 +41,10 @@ namespace {
 constexpr double kUnitRoundoff = std::numeric_limits<double>::epsilon() / 2.0;
 const std::vector<sunindextype> kLengths = {1, 2, 3, 4, 5, 7, 8, 13, 196, 1001};
 
-struct ContextHolder {
-  SUNContext ctx = nullptr;
-  ContextHolder() { SUNContext_Create(nullptr, &ctx); }
-  ~ContextHolder() { SUNContext_Free(&ctx); }
-  ContextHolder(const ContextHolder&) = delete;
-  ContextHolder& operator=(const ContextHolder&) = delete;
-};
-
-struct VectorFree {
-  void operator()(N_Vector v) const { N_VDestroy(v); }
-};
-using Vector = std::unique_ptr<_generic_N_Vector, VectorFree>;
+using testing::same_bits;
+using testing::Vector;
 
 double* data(const Vector& v) { return NV_DATA_S(v.get()); }
-
-bool same_bits(double a, double b) {
-  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
-}
 
 // Reference vectors (SUNDIALS' operations) and fast vectors (cloned from one prototype with the
 // fast operations), filled with the same data.
@@ -87,7 +74,7 @@ class Pair {
 
 class FastNVector : public ::testing::Test {
  protected:
-  ContextHolder sundials;
+  testing::SundialsContext sundials;
   RandomEngine rng = make_engine(4242, 0, RandomStream::kSampling);
 
   Vector prototype(sunindextype n) {
