@@ -13,6 +13,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <utility>
+#include <vector>
 
 #include "iqc/analysis.hpp"
 #include "iqc/gramian.hpp"
@@ -46,6 +48,18 @@ const TakeoffAnalysis& analysis(TakeoffAnalysisSettings* settings_out = nullptr)
   static const TakeoffAnalysis a = analyse_takeoff(sim::load_scenario(takeoff_file()), settings);
   if (settings_out != nullptr) *settings_out = settings;
   return a;
+}
+
+// The responses of a full and a reduced model to the same input, integrated with breakpoints at
+// the test pulses' edges (the doublet from 6 s, the 1 - cos pulse from 8 s).
+template <class Input>
+std::pair<LinearResponse, LinearResponse> full_and_reduced(const iqc::LtvSystem& full,
+                                                           const iqc::LtvSystem& reduced,
+                                                           const Input& input,
+                                                           const std::vector<double>& times) {
+  LinearSimulationOptions so;
+  so.breakpoints = {6.0, 7.0, 8.0};
+  return {simulate_linear(full, input, times, so), simulate_linear(reduced, input, times, so)};
 }
 
 TEST(TakeoffAnalysis, ProblemFileLoadsAndItsNominalGainIsTheGramianValue) {
@@ -133,10 +147,7 @@ TEST(TakeoffAnalysis, ReducedResponseStaysWithinTheReportedError) {
       u(d) = c.d_amplitude_mps * one_minus_cos(t, 8.0, 3.0);
       return u;
     };
-    LinearSimulationOptions so;
-    so.breakpoints = {6.0, 7.0, 8.0};
-    const LinearResponse rf = simulate_linear(full, input, times, so);
-    const LinearResponse rr = simulate_linear(reduced, input, times, so);
+    const auto [rf, rr] = full_and_reduced(full, reduced, input, times);
     ASSERT_TRUE(rf.ok && rr.ok);
     // ||u||_2 of the two pulses: doublet a^2 * 2 s, 1 - cos pulse 3/8 a^2 * 3 s.
     const double norm = std::sqrt(c.w_amplitude_rad * c.w_amplitude_rad * 2.0 +
@@ -178,10 +189,7 @@ TEST(TakeoffAnalysis, LagShapesOfTheUnsteadyModelKeepItsResponse) {
         u(w) = 0.02 * doublet(t, 6.0, 1.0);
       return u;
     };
-    LinearSimulationOptions so;
-    so.breakpoints = {6.0, 7.0, 8.0};
-    const LinearResponse rf = simulate_linear(full, input, times, so);
-    const LinearResponse rr = simulate_linear(reduced, input, times, so);
+    const auto [rf, rr] = full_and_reduced(full, reduced, input, times);
     ASSERT_TRUE(rf.ok && rr.ok);
     const double peak = rf.outputs.col(e).cwiseAbs().maxCoeff();
     const double worst = (rf.outputs.col(e) - rr.outputs.col(e)).cwiseAbs().maxCoeff();
