@@ -144,20 +144,110 @@ bool LyapunovSolver::solve_symmetric(double shift, const Eigen::MatrixXd& C, Eig
   rhs_.resize(n, n);
   rhs_.triangularView<Eigen::Upper>() = U_.transpose() * work_;
   X_.resize(n, n);
-  const double* T = T_.data();
-  double* Xd = X_.data();
-  const auto ld = static_cast<std::ptrdiff_t>(n);
-  const std::size_t nb = block_start_.size() - 1;
   // The block factors depend on the shift only; CVODE keeps its step (and so the shift) over
   // several Newton iterations, so they are kept for the last shift.
-  const bool refactor = !(cached_shift_ == shift) || block_lu_.empty();
-  if (refactor) block_lu_.resize(nb * (nb + 1) / 2);
+  const std::size_t nb = block_start_.size() - 1;
+  if (!(cached_shift_ == shift) || block_lu_.empty()) {
+    block_lu_.resize(nb * (nb + 1) / 2);
+    const auto ld = static_cast<int>(n);
+    for (std::size_t bi = 0; bi < nb; ++bi)
+      for (std::size_t bj = bi; bj < nb; ++bj) {
+        const int r = block_start_[bi], c = block_start_[bj];
+        if (!factor_block(T_.data() + r + ld * r, ld, block_start_[bi + 1] - r,
+                          T_.data() + c + ld * c, ld, block_start_[bj + 1] - c, shift,
+                          block_lu_[pair_index(bi, bj)])) {
+          block_lu_.clear();
+          return false;
+        }
+      }
+  }
   cached_shift_ = shift;
+  solve_symmetric_blocks(0, nb);
+  work_.noalias() = U_ * X_;
+  E.resize(n, n);
+  E.triangularView<Eigen::Upper>() = work_ * U_.transpose();
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (Eigen::Index i = j + 1; i < n; ++i) E(i, j) = E(j, i);
+  return E.allFinite();
+}
+
+std::size_t LyapunovSolver::pair_index(std::size_t bi, std::size_t bj) const {
+  const std::size_t nb = block_start_.size() - 1;
+  return bi * (2 * nb - bi + 1) / 2 + (bj - bi);
+}
+
+// The diagonal blocks [b0, b1) of T as a smaller problem: T_11' X_11 + X_11 T_11 + 2s X_11 = R_11,
+// R_11 holding the terms of the blocks before b0 already. Above kBlockedSize states it splits in
+// two halves: X_11, then the Sylvester equation of X_12 with R_12 - X_11 T_12, then X_22 with
+// R_22 - T_12' X_12 - X_12' T_12, which moves most of the work into matrix products (the
+// recursive blocking of Jonsson and Kagstrom, ACM TOMS 28(4), 2002).
+void LyapunovSolver::solve_symmetric_blocks(std::size_t b0, std::size_t b1) {
+  const int r0 = block_start_[b0], r1 = block_start_[b1];
+  if (r1 - r0 <= kBlockedSize) {
+    symmetric_base(b0, b1);
+    return;
+  }
+  const std::size_t m = split_block(b0, b1);
+  const int rm = block_start_[m];
+  const int n1 = rm - r0, n2 = r1 - rm;
+  solve_symmetric_blocks(b0, m);
+  rhs_.block(r0, rm, n1, n2).noalias() -= X_.block(r0, r0, n1, n1) * T_.block(r0, rm, n1, n2);
+  solve_sylvester_blocks(b0, m, m, b1);
+  sylvester_work_.noalias() = T_.block(r0, rm, n1, n2).transpose() * X_.block(r0, rm, n1, n2);
+  rhs_.block(rm, rm, n2, n2).triangularView<Eigen::Upper>() -=
+      sylvester_work_ + sylvester_work_.transpose();
+  solve_symmetric_blocks(m, b1);
+}
+
+// T_II' Y + Y T_JJ + 2s Y = R_IJ for the blocks I = [i0, i1) before J = [j0, j1) (Y = X_IJ,
+// mirrored into X_JI), R_IJ holding the terms of the blocks outside I and J already. The larger of
+// I and J is split: the second half's right-hand side loses the first half's terms.
+void LyapunovSolver::solve_sylvester_blocks(std::size_t i0, std::size_t i1, std::size_t j0,
+                                            std::size_t j1) {
+  const int ri0 = block_start_[i0], ri1 = block_start_[i1];
+  const int cj0 = block_start_[j0], cj1 = block_start_[j1];
+  const int ni = ri1 - ri0, nj = cj1 - cj0;
+  if (ni <= kBlockedSize && nj <= kBlockedSize) {
+    sylvester_base(i0, i1, j0, j1);
+    return;
+  }
+  if (nj >= ni) {
+    const std::size_t m = split_block(j0, j1);
+    const int cm = block_start_[m];
+    solve_sylvester_blocks(i0, i1, j0, m);
+    rhs_.block(ri0, cm, ni, cj1 - cm).noalias() -=
+        X_.block(ri0, cj0, ni, cm - cj0) * T_.block(cj0, cm, cm - cj0, cj1 - cm);
+    solve_sylvester_blocks(i0, i1, m, j1);
+  } else {
+    const std::size_t m = split_block(i0, i1);
+    const int rm = block_start_[m];
+    solve_sylvester_blocks(i0, m, j0, j1);
+    rhs_.block(rm, cj0, ri1 - rm, nj).noalias() -=
+        T_.block(ri0, rm, rm - ri0, ri1 - rm).transpose() * X_.block(ri0, cj0, rm - ri0, nj);
+    solve_sylvester_blocks(m, i1, j0, j1);
+  }
+}
+
+// The block of [b0, b1) at which the states split most evenly (b0 < result < b1).
+std::size_t LyapunovSolver::split_block(std::size_t b0, std::size_t b1) const {
+  const int middle = (block_start_[b0] + block_start_[b1]) / 2;
+  std::size_t m = b0 + 1;
+  while (m + 1 < b1 && block_start_[m + 1] <= middle) ++m;
+  return m;
+}
+
+// Block (i, j) after all blocks above it in column j and left of it in row i, within [b0, b1):
+//   T_ii' X_ij + X_ij T_jj + 2 s X_ij = R_ij - sum_{k<i} T_ki' X_kj - sum_{k<j} X_ik T_kj.
+// For the whole matrix (b0 = 0) this is the unblocked Bartels-Stewart solve.
+void LyapunovSolver::symmetric_base(std::size_t b0, std::size_t b1) {
+  const double* T = T_.data();
+  double* Xd = X_.data();
+  const auto ld = static_cast<std::ptrdiff_t>(T_.rows());
+  const int r0 = block_start_[b0];
   double local[4], x[4];
-  std::size_t pair = 0;
-  for (std::size_t bi = 0; bi < nb; ++bi) {
+  for (std::size_t bi = b0; bi < b1; ++bi) {
     const int r = block_start_[bi], p = block_start_[bi + 1] - r;
-    for (std::size_t bj = bi; bj < nb; ++bj, ++pair) {
+    for (std::size_t bj = bi; bj < b1; ++bj) {
       const int c = block_start_[bj], q = block_start_[bj + 1] - c;
       for (int b = 0; b < q; ++b)
         for (int a = 0; a < p; ++a) {
@@ -167,18 +257,13 @@ bool LyapunovSolver::solve_symmetric(double shift, const Eigen::MatrixXd& C, Eig
           const double* ti = T + ld * i;
           const double* xj = Xd + ld * j;
           double s0 = 0.0, s1 = 0.0;
-          for (int k = 0; k < r; ++k) s0 += ti[k] * xj[k];
+          for (int k = r0; k < r; ++k) s0 += ti[k] * xj[k];
           const double* xi = Xd + ld * i;
           const double* tj = T + ld * j;
-          for (int k = 0; k < c; ++k) s1 += xi[k] * tj[k];
+          for (int k = r0; k < c; ++k) s1 += xi[k] * tj[k];
           local[a + p * b] = v - s0 - s1;
         }
-      if (refactor && !factor_block(T + r + ld * r, static_cast<int>(ld), p, T + c + ld * c,
-                                    static_cast<int>(ld), q, shift, block_lu_[pair])) {
-        block_lu_.clear();
-        return false;
-      }
-      apply_block(block_lu_[pair], local, x);
+      apply_block(block_lu_[pair_index(bi, bj)], local, x);
       for (int b = 0; b < q; ++b)
         for (int a = 0; a < p; ++a) {
           X_(r + a, c + b) = x[a + p * b];
@@ -186,12 +271,40 @@ bool LyapunovSolver::solve_symmetric(double shift, const Eigen::MatrixXd& C, Eig
         }
     }
   }
-  work_.noalias() = U_ * X_;
-  E.resize(n, n);
-  E.triangularView<Eigen::Upper>() = work_ * U_.transpose();
-  for (Eigen::Index j = 0; j < n; ++j)
-    for (Eigen::Index i = j + 1; i < n; ++i) E(i, j) = E(j, i);
-  return E.allFinite();
+}
+
+// The same for the blocks I = [i0, i1) before J = [j0, j1), the sums within I and J.
+void LyapunovSolver::sylvester_base(std::size_t i0, std::size_t i1, std::size_t j0,
+                                    std::size_t j1) {
+  const double* T = T_.data();
+  double* Xd = X_.data();
+  const auto ld = static_cast<std::ptrdiff_t>(T_.rows());
+  const int ri0 = block_start_[i0], cj0 = block_start_[j0];
+  double local[4], x[4];
+  for (std::size_t bi = i0; bi < i1; ++bi) {
+    const int r = block_start_[bi], p = block_start_[bi + 1] - r;
+    for (std::size_t bj = j0; bj < j1; ++bj) {
+      const int c = block_start_[bj], q = block_start_[bj + 1] - c;
+      for (int b = 0; b < q; ++b)
+        for (int a = 0; a < p; ++a) {
+          const int i = r + a, j = c + b;
+          const double* ti = T + ld * i;
+          const double* xj = Xd + ld * j;
+          double s0 = 0.0, s1 = 0.0;
+          for (int k = ri0; k < r; ++k) s0 += ti[k] * xj[k];
+          const double* xi = Xd + ld * i;  // X(k, i) = X(i, k), mirrored
+          const double* tj = T + ld * j;
+          for (int k = cj0; k < c; ++k) s1 += xi[k] * tj[k];
+          local[a + p * b] = rhs_(i, j) - s0 - s1;
+        }
+      apply_block(block_lu_[pair_index(bi, bj)], local, x);
+      for (int b = 0; b < q; ++b)
+        for (int a = 0; a < p; ++a) {
+          X_(r + a, c + b) = x[a + p * b];
+          X_(c + b, r + a) = x[a + p * b];
+        }
+    }
+  }
 }
 
 }  // namespace hale::iqc

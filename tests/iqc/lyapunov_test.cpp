@@ -217,6 +217,53 @@ TEST(LyapunovSolver, SymmetricSolveReadsOnlyTheUpperTriangle) {
   EXPECT_LT((E1 - kronecker_solve(K, 0.2, Q).E).norm() / E1.norm(), kAgreementTol);
 }
 
+// Above kBlockedSize states the symmetric solve is blocked recursively (the products of the
+// splits instead of the block-by-block sums). Against the unblocked general solve of the same
+// equation (solve(), its own quasi-triangular loop) and the residual, at sizes whose recursion
+// splits once, twice and three times, with 2x2 Schur blocks at the splits (dense matrices have
+// many complex pairs), non-normal matrices, shifts of both signs; the Kronecker solve of the
+// test above is too large here (n^2 = 22500 unknowns at n = 150). Two backward-stable solves
+// agree to about eps times the operator's condition number: for the non-normal family that
+// grows with n past what 1e-10 allows at n = 150 (measured 2e-8 there, while the residual stays
+// below the 1e-13 asserted), so it runs to n = 97.
+TEST(LyapunovSolver, BlockedSymmetricSolveAgreesWithTheUnblockedSolve) {
+  RandomEngine rng = make_engine(20261218, 3, RandomStream::kSampling);
+  for (Kind kind : {Kind::kDense, Kind::kNonNormal})
+    for (int n : {LyapunovSolver::kBlockedSize + 1, 97, 150})
+      for (double shift : {0.0, 0.37, -25.0}) {
+        if (kind == Kind::kNonNormal && n > 97) continue;
+        const Eigen::MatrixXd K = make_matrix(kind, n, rng);
+        const Eigen::MatrixXd G = gaussian(rng, n, n);
+        const Eigen::MatrixXd Q = G * G.transpose();
+        LyapunovSolver solver;
+        ASSERT_TRUE(solver.factor(K));
+        Eigen::MatrixXd E, S;
+        ASSERT_TRUE(solver.solve(shift, Q, E));
+        ASSERT_TRUE(solver.solve_symmetric(shift, Q, S));
+        const std::string what = std::string(kind_name(kind)) + " n=" + std::to_string(n) +
+                                 " s=" + std::to_string(shift);
+        EXPECT_LT(relative_residual(K, shift, Q, S), kResidualTol) << what;
+        EXPECT_LT((S - E).norm() / E.norm(), kAgreementTol) << what;
+        EXPECT_TRUE(S == S.transpose()) << what;
+      }
+}
+
+// A singular shifted equation is reported by the blocked solve too (the pair lies in different
+// halves of the split, so only the Sylvester part meets it).
+TEST(LyapunovSolver, BlockedSolveReportsASingularShiftedEquation) {
+  const int n = 2 * LyapunovSolver::kBlockedSize + 10;
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < n; ++i) K(i, i) = -1.0 - 0.01 * i;
+  K(n - 1, n - 1) = 1.0 + 0.5;  // -1 + 1.5 + 2 s = 0 at s = -0.25 (states 0 and n - 1)
+  LyapunovSolver solver;
+  ASSERT_TRUE(solver.factor(K));
+  const Eigen::MatrixXd C = Eigen::MatrixXd::Identity(n, n);
+  Eigen::MatrixXd E;
+  EXPECT_FALSE(solver.solve_symmetric(-0.25, C, E));
+  ASSERT_TRUE(solver.solve_symmetric(0.1, C, E));
+  EXPECT_LT(relative_residual(K, 0.1, C, E), kResidualTol);
+}
+
 // The block factors of solve_symmetric are kept for the last shift: a new shift, a new K of the
 // same size with the old shift, and the way back must each give the solution of their own equation.
 TEST(LyapunovSolver, CachedBlockFactorsFollowShiftAndMatrix) {
