@@ -630,13 +630,50 @@ double bound_or_infinity(const BoundRecord& r) {
   return r.feasible ? r.bound_m.value_or(std::nan("")) : std::numeric_limits<double>::infinity();
 }
 
+// Optimises the bound of horizon i about the trajectory at `value` (a seeded polish from the
+// multiplier of the nearest optimised trajectory, single-threaded). An optimised bound is at most
+// the verified one it replaces: the smaller of the two is kept.
+void optimise_record(const StudyConfig& c, const StepContext& x, TrajectoryGrid& grid, double value,
+                     std::size_t i, std::mutex& log_mutex) {
+  GridTrajectory& t = grid.at(value);
+  BoundRecord& r = t.records[i];
+  Seed seed = r.theta;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const auto& [v, other] : grid) {
+    const BoundRecord& n = other.records[i];
+    if (n.optimised && n.feasible && std::abs(v - value) < nearest) {
+      nearest = std::abs(v - value);
+      seed = n.theta;
+    }
+  }
+  iqc::AnalysisProblem single = t.problem;
+  single.settings.optimizer.threads = 1;
+  std::string line;
+  BoundRecord o = bound_record_quiet(single, c.horizon_bound, r.final_time_s, line, seed);
+  o.horizon_s = r.horizon_s;
+  o.riccati_solves += r.riccati_solves;
+  o.seconds += r.seconds;
+  if (r.feasible && !(o.feasible && *o.bound_m < *r.bound_m)) {
+    // The neighbour's multiplier stays the better one: keep it, now as the optimum found.
+    const BoundRecord verified = r;
+    o.feasible = true;
+    o.gamma = verified.gamma;
+    o.bound_m = verified.bound_m;
+    o.theta = verified.theta;
+    o.reason.clear();
+  }
+  r = o;
+  const std::lock_guard lock(log_mutex);
+  *x.log << "    envelope at T = " << c.horizons_s[i] << " s, optimised the trajectory at " << value
+         << ":\n"
+         << line << std::flush;
+}
+
 // Optimises the grid's bounds where they decide the envelope: at each horizon, the trajectory with
-// the largest bound is optimised (a seeded polish from the multiplier of the nearest optimised
-// trajectory) until the largest bound is an optimised one. An optimised bound is at most the
-// verified one it replaces (the smaller of the two is kept), so the envelope is the largest
-// optimised bound, as if every trajectory had been optimised, with a fraction of the solves: a
-// neighbour's multiplier is within about 1 % of a trajectory's optimum (docs/study.md). The
-// horizons are independent, one single-threaded analysis per worker.
+// the largest bound is optimised until the largest bound is an optimised one. So the envelope is
+// the largest optimised bound, as if every trajectory had been optimised, with a fraction of the
+// solves: a neighbour's multiplier is within about 1 % of a trajectory's optimum (docs/study.md).
+// The horizons are independent, one single-threaded analysis per worker.
 void optimise_envelope(const StudyConfig& c, const StepContext& x, TrajectoryGrid& grid) {
   std::mutex log_mutex;
   parallel_for(static_cast<long>(c.horizons_s.size()), worker_count(x), [&](std::size_t i) {
@@ -645,38 +682,37 @@ void optimise_envelope(const StudyConfig& c, const StepContext& x, TrajectoryGri
       for (auto it = grid.begin(); it != grid.end(); ++it)
         if (bound_or_infinity(it->second.records[i]) > bound_or_infinity(top->second.records[i]))
           top = it;
-      BoundRecord& r = top->second.records[i];
-      if (r.optimised) return;  // an optimised largest bound (or an infeasible optimised one)
-      Seed seed = r.theta;
-      double nearest = std::numeric_limits<double>::infinity();
-      for (const auto& [value, t] : grid) {
-        const BoundRecord& n = t.records[i];
-        if (n.optimised && n.feasible && std::abs(value - top->first) < nearest) {
-          nearest = std::abs(value - top->first);
-          seed = n.theta;
-        }
+      if (top->second.records[i].optimised) return;  // (or an infeasible optimised one)
+      optimise_record(c, x, grid, top->first, i, log_mutex);
+    }
+  });
+}
+
+// Optimises, at each horizon, the larger bound of every pair of neighbouring trajectories whose
+// bounds differ by more than the tolerance while that bound is only a neighbour's multiplier
+// verified: such a bound can lie far above the trajectory's optimum (with the unsteady strips up
+// to 20 %), and refining the grid for it would add trajectories (a linearisation each) for a
+// difference the optimum does not have. A difference left with the larger bound optimised is
+// real (the smaller one's optimum lies at or below it), and the interval is refined.
+void optimise_differences(const StudyConfig& c, const StepContext& x, TrajectoryGrid& grid) {
+  std::mutex log_mutex;
+  const auto differ = [&](const BoundRecord& a, const BoundRecord& b) {
+    if (!a.feasible || !b.feasible) return true;
+    const double u = a.bound_m.value_or(std::nan("")), v = b.bound_m.value_or(std::nan(""));
+    return std::abs(u - v) / std::max(u, v) > c.trajectory_tolerance;
+  };
+  parallel_for(static_cast<long>(c.horizons_s.size()), worker_count(x), [&](std::size_t i) {
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (auto it = grid.begin(); std::next(it) != grid.end() && !changed; ++it) {
+        const auto next = std::next(it);
+        const BoundRecord &a = it->second.records[i], &b = next->second.records[i];
+        if (!differ(a, b)) continue;
+        const auto larger = bound_or_infinity(a) >= bound_or_infinity(b) ? it : next;
+        if (larger->second.records[i].optimised) continue;
+        optimise_record(c, x, grid, larger->first, i, log_mutex);
+        changed = true;
       }
-      iqc::AnalysisProblem single = top->second.problem;
-      single.settings.optimizer.threads = 1;
-      std::string line;
-      BoundRecord o = bound_record_quiet(single, c.horizon_bound, r.final_time_s, line, seed);
-      o.horizon_s = r.horizon_s;
-      o.riccati_solves += r.riccati_solves;
-      o.seconds += r.seconds;
-      if (r.feasible && !(o.feasible && *o.bound_m < *r.bound_m)) {
-        // The neighbour's multiplier stays the better one: keep it, now as the optimum found.
-        const BoundRecord verified = r;
-        o.feasible = true;
-        o.gamma = verified.gamma;
-        o.bound_m = verified.bound_m;
-        o.theta = verified.theta;
-        o.reason.clear();
-      }
-      r = o;
-      const std::lock_guard lock(log_mutex);
-      *x.log << "    envelope at T = " << c.horizons_s[i] << " s, optimised the trajectory at "
-             << top->first << ":\n"
-             << line << std::flush;
     }
   });
 }
@@ -756,7 +792,8 @@ TrajectoryCover trajectory_cover(const StudyConfig& c, const StepContext& x,
   // The grid: the nominal trajectory (its records given), both ends, then midpoints of every
   // interval whose ends' bounds differ by more than the tolerance, until none does or the grid
   // has grid_points values. The refinement compares the verified neighbour multipliers' bounds
-  // (a few solves each); the envelope's decisive ones are optimised once the grid stands.
+  // (a few solves each), optimised first where they differ by more than the tolerance; the
+  // envelope's decisive ones are optimised once the grid stands.
   TrajectoryGrid grid = {{range.nominal, {nominal_problem, nominal_records}}};
   const linearize::WindScaling wind =
       linearize::wind_scaling(sc, analysis_settings(c, sc, c.horizon_bound).wind);
@@ -778,8 +815,11 @@ TrajectoryCover trajectory_cover(const StudyConfig& c, const StepContext& x,
   const auto full = [&] {
     return grid.size() >= static_cast<std::size_t>(c.trajectory_grid_points);
   };
-  for (GridDifferences d = grid_differences(c, grid, min_width); !d.split.empty() && !full();
-       d = grid_differences(c, grid, min_width)) {
+  const auto differences = [&] {
+    optimise_differences(c, x, grid);
+    return grid_differences(c, grid, min_width);
+  };
+  for (GridDifferences d = differences(); !d.split.empty() && !full(); d = differences()) {
     for (const auto& [mid, seeds] : d.split) {
       if (full()) break;
       if (!add(mid, seeds)) return cover;
