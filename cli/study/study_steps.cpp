@@ -634,7 +634,7 @@ double bound_or_infinity(const BoundRecord& r) {
 // multiplier of the nearest optimised trajectory, single-threaded). An optimised bound is at most
 // the verified one it replaces: the smaller of the two is kept.
 void optimise_record(const StudyConfig& c, const StepContext& x, TrajectoryGrid& grid, double value,
-                     std::size_t i, std::mutex& log_mutex) {
+                     std::size_t i, const char* why, std::mutex& log_mutex) {
   GridTrajectory& t = grid.at(value);
   BoundRecord& r = t.records[i];
   Seed seed = r.theta;
@@ -664,8 +664,8 @@ void optimise_record(const StudyConfig& c, const StepContext& x, TrajectoryGrid&
   }
   r = o;
   const std::lock_guard lock(log_mutex);
-  *x.log << "    envelope at T = " << c.horizons_s[i] << " s, optimised the trajectory at " << value
-         << ":\n"
+  *x.log << "    " << why << " at T = " << c.horizons_s[i] << " s, optimised the trajectory at "
+         << value << ":\n"
          << line << std::flush;
 }
 
@@ -683,7 +683,7 @@ void optimise_envelope(const StudyConfig& c, const StepContext& x, TrajectoryGri
         if (bound_or_infinity(it->second.records[i]) > bound_or_infinity(top->second.records[i]))
           top = it;
       if (top->second.records[i].optimised) return;  // (or an infeasible optimised one)
-      optimise_record(c, x, grid, top->first, i, log_mutex);
+      optimise_record(c, x, grid, top->first, i, "envelope", log_mutex);
     }
   });
 }
@@ -710,7 +710,7 @@ void optimise_differences(const StudyConfig& c, const StepContext& x, Trajectory
         if (!differ(a, b)) continue;
         const auto larger = bound_or_infinity(a) >= bound_or_infinity(b) ? it : next;
         if (larger->second.records[i].optimised) continue;
-        optimise_record(c, x, grid, larger->first, i, log_mutex);
+        optimise_record(c, x, grid, larger->first, i, "grid difference", log_mutex);
         changed = true;
       }
     }
