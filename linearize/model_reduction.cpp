@@ -320,23 +320,18 @@ LtvModel error_system(const LtvModel& full, const LtvModel& reduced) {
   return e;
 }
 
-ReductionError reduction_error(const LtvModel& full, const LtvModel& reduced,
-                               const std::vector<int>& inputs, const std::vector<int>& outputs,
-                               double t0_s, double tf_s) {
+ReductionError reduction_error(const GainEnvelope& full, const GainEnvelope& error) {
   ReductionError out;
-  const GainEnvelope ef = gain_envelope(to_ltv_system(full), inputs, outputs, t0_s, tf_s);
-  const GainEnvelope ee =
-      gain_envelope(to_ltv_system(error_system(full, reduced)), inputs, outputs, t0_s, tf_s);
-  if (!ef.ok || !ee.ok) {
+  if (!full.ok || !error.ok) {
     out.ok = false;
-    out.reason = !ef.ok ? ef.reason : ee.reason;
+    out.reason = !full.ok ? full.reason : error.reason;
     return out;
   }
-  out.error_envelope = ee.max_gain;
-  out.error_final = ee.final_gain;
-  out.full_envelope = ef.max_gain;
-  out.full_final = ef.final_gain;
-  out.relative_final = ef.final_gain > 0.0 ? ee.final_gain / ef.final_gain : 0.0;
+  out.error_envelope = error.max_gain;
+  out.error_final = error.final_gain;
+  out.full_envelope = full.max_gain;
+  out.full_final = full.final_gain;
+  out.relative_final = full.final_gain > 0.0 ? error.final_gain / full.final_gain : 0.0;
   return out;
 }
 

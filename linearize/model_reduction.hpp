@@ -71,8 +71,9 @@ LtvModel residualise(const LtvModel& model, const ReductionPlan& plan);
 
 // The error over the horizon of a reduced model against the full one, for the inputs and the
 // outputs without feedthrough given (for the analysis model: [w; d] to e): the largest |e(t)|
-// the error system can show for a unit-energy input at any t in [t0, T] (gain_envelope), and
-// its final-time value, next to the full model's own envelope.
+// the error system (error_system below) can show for a unit-energy input at any t in [t0, T],
+// and its final-time value, next to the full model's own envelope: from the gain_envelope of
+// each, for the same inputs, outputs and horizon.
 struct ReductionError {
   bool ok = true;
   std::string reason;
@@ -82,9 +83,7 @@ struct ReductionError {
   double full_final = 0.0;
   double relative_final = 0.0;  // error_final / full_final
 };
-ReductionError reduction_error(const LtvModel& full, const LtvModel& reduced,
-                               const std::vector<int>& inputs, const std::vector<int>& outputs,
-                               double t0_s, double tf_s);
+ReductionError reduction_error(const GainEnvelope& full, const GainEnvelope& error);
 
 // sup_w |G_f(jw) - G_r(jw)| / sup_w |G_f(jw)| for one channel of two frozen models, on a
 // logarithmic grid from 1e-2 to 1e3 rad/s (100 points per decade) and the models' modal

@@ -151,15 +151,15 @@ TakeoffAnalysis analyse_takeoff(const sim::Scenario& sc, const TakeoffAnalysisSe
   const int d_in = r.loop.models.front().input(r.wind.channel_name);
   const int w_in = r.loop.models.front().input(loop_channel::kW);
   const int e_out = r.loop.models.front().output(loop_channel::kE);
+  std::optional<GainEnvelope> full_envelope;  // of [w; d] to e, where the lag shapes made it
   if (settings.order > 0 && settings.order < n) {
     if (dyn.layout().aero_lag_count() > 0) {
-      const GainEnvelope g =
-          gain_envelope(to_ltv_system(r.loop), {w_in, d_in}, {e_out}, r.t0_s, r.tf_s);
-      if (!g.ok) {
-        r.reason = "lag shapes: " + g.reason;
+      full_envelope = gain_envelope(to_ltv_system(r.loop), {w_in, d_in}, {e_out}, r.t0_s, r.tf_s);
+      if (!full_envelope->ok) {
+        r.reason = "lag shapes: " + full_envelope->reason;
         return r;
       }
-      r.lag_shapes = lag_shapes(r.loop, g.gramian_integral, settings.lag_shape_energy);
+      r.lag_shapes = lag_shapes(r.loop, full_envelope->gramian_integral, settings.lag_shape_energy);
     }
     const LtvModel shaped = project_lag_shapes(r.loop, r.lag_shapes);
     r.plan = plan_reduction(shaped, settings.order);
@@ -176,13 +176,30 @@ TakeoffAnalysis analyse_takeoff(const sim::Scenario& sc, const TakeoffAnalysisSe
   r.nominal_gain = final_time_gain(red_sys, {d_in}, {e_out}, r.t0_s, r.tf_s);
   r.nominal_gain_full = final_time_gain(full_sys, {d_in}, {e_out}, r.t0_s, r.tf_s);
   if (r.reduced.models.front().nx() < n) {
-    // Independent Gramian integrations, each deterministic on its own: run side by side.
+    // The envelopes of the full model and of the error system for [w; d], d and w: independent
+    // Gramian integrations, each deterministic on its own, run side by side one per task (the
+    // full model's for [w; d] is the lag shapes' where they made it).
+    const iqc::LtvSystem error_sys = to_ltv_system(error_system(r.loop, r.reduced));
     const std::array<std::vector<int>, 3> inputs = {{{w_in, d_in}, {d_in}, {w_in}}};
-    const std::array<ReductionError*, 3> errors = {&r.reduction, &r.reduction_d, &r.reduction_w};
+    std::array<GainEnvelope, 3> full_env, error_env;
+    std::vector<std::pair<std::size_t, bool>> tasks;  // (input set, of the error system)
+    for (std::size_t k = 0; k < inputs.size(); ++k) {
+      if (k == 0 && full_envelope) {
+        full_env[0] = *full_envelope;
+      } else {
+        tasks.emplace_back(k, false);
+      }
+      tasks.emplace_back(k, true);
+    }
 #pragma omp parallel for schedule(dynamic, 1)
-    for (int k = 0; k < 3; ++k)
-      *errors[static_cast<std::size_t>(k)] = reduction_error(
-          r.loop, r.reduced, inputs[static_cast<std::size_t>(k)], {e_out}, r.t0_s, r.tf_s);
+    for (long t = 0; t < static_cast<long>(tasks.size()); ++t) {
+      const auto [k, of_error] = tasks[static_cast<std::size_t>(t)];
+      (of_error ? error_env : full_env)[k] =
+          gain_envelope(of_error ? error_sys : full_sys, inputs[k], {e_out}, r.t0_s, r.tf_s);
+    }
+    r.reduction = reduction_error(full_env[0], error_env[0]);
+    r.reduction_d = reduction_error(full_env[1], error_env[1]);
+    r.reduction_w = reduction_error(full_env[2], error_env[2]);
     const int v_out = r.loop.models.front().output(loop_channel::kV);
     const std::size_t last = r.grid.size() - 1;
     for (std::size_t k : {std::size_t{0}, last / 2, last})
