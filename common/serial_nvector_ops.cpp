@@ -98,6 +98,22 @@ void abs_value(N_Vector x, N_Vector z) {
   for (Index i = 0, n = length(x); i < n; ++i) zd[i] = std::abs(xd[i]);
 }
 
+// z = 1 / x entry by entry (the error weights from the tolerances at every step).
+void inverse(N_Vector x, N_Vector z) {
+  const double* xd = data(x);
+  double* zd = data(z);
+  for (Index i = 0, n = length(x); i < n; ++i) zd[i] = 1.0 / xd[i];
+}
+
+// Smallest entry, scanned from the first as SUNDIALS' loop (the check of the error weights).
+sunrealtype minimum(N_Vector x) {
+  const double* xd = data(x);
+  double lowest = xd[0];
+  for (Index i = 1, n = length(x); i < n; ++i)
+    if (xd[i] < lowest) lowest = xd[i];
+  return lowest;
+}
+
 // z = sum_k c_k X_k as SUNDIALS' fallback for a vector without the fused operation computes it:
 // z = c_0 X_0, then z += c_k X_k for k = 1, 2, ..., a pass over the entries per term (so that
 // the loops vectorise; each entry sees the same operations in the same order, also when z is one
@@ -121,6 +137,8 @@ void use_compiled_serial_ops(N_Vector v) {
   ops->nvlinearsum = linear_sum;
   ops->nvscale = scale;
   ops->nvabs = abs_value;
+  ops->nvinv = inverse;
+  ops->nvmin = minimum;
   ops->nvwrmsnorm = wrms_norm;
   ops->nvwsqrsumlocal = wsqrsum;
   ops->nvlinearcombination = linear_combination;

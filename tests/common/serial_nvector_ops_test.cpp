@@ -2,8 +2,9 @@
 // serial operations, called on plain N_VNew_Serial vectors: the header claims the same bits, so
 // every result is compared bit for bit, on seeded random data (lengths 1 to 1001, magnitudes over
 // six decades), in every special path of SUNDIALS' N_VLinearSum (coefficients +-1, a = b, a = -b,
-// general) and in place, for the weighted RMS norm and its local squared sum, and for the linear
-// combination against SUNDIALS' fallback (a vector without the fused operation).
+// general) and in place, for the inverse, the minimum, the weighted RMS norm and its local squared
+// sum, and for the linear combination against SUNDIALS' fallback (a vector without the fused
+// operation).
 #include "common/serial_nvector_ops.hpp"
 
 #include <gtest/gtest.h>
@@ -85,7 +86,7 @@ TEST_F(SerialNVectorOps, LinearSumIsBitIdenticalInEveryPathAndInPlace) {
     }
 }
 
-TEST_F(SerialNVectorOps, ScaleAbsAndTheWeightedNormAreBitIdentical) {
+TEST_F(SerialNVectorOps, ScaleAbsInverseMinAndTheWeightedNormAreBitIdentical) {
   for (const std::size_t n : kLengths) {
     const std::vector<double> xv = random_values(n), wv = random_values(n);
     for (const double c : {1.0, -1.0, 0.0, 3.7e-2}) {
@@ -100,6 +101,11 @@ TEST_F(SerialNVectorOps, ScaleAbsAndTheWeightedNormAreBitIdentical) {
     N_VAbs_Serial(xr, zr);
     N_VAbs(xc, zc);
     EXPECT_EQ(mismatches(zr, zc), 0) << "abs, n = " << n;
+    N_Vector ir = vector(xv, false), ic = vector(xv, true);
+    N_VInv_Serial(xr, ir);
+    N_VInv(xc, ic);
+    EXPECT_EQ(mismatches(ir, ic), 0) << "inverse, n = " << n;
+    EXPECT_TRUE(same_bits(N_VMin_Serial(xr), N_VMin(xc))) << "min, n = " << n;
     EXPECT_TRUE(same_bits(N_VWrmsNorm_Serial(xr, wr), N_VWrmsNorm(xc, wc))) << "n = " << n;
     EXPECT_TRUE(same_bits(N_VWSqrSumLocal_Serial(xr, wr), N_VWSqrSumLocal(xc, wc))) << "n = " << n;
   }
