@@ -109,10 +109,11 @@ models::AeroState Dynamics::aero_state(double t, const Eigen::Ref<const Eigen::V
 
   // Wind at each strip (the gust is met at each strip's own position).
   const Eigen::Vector3d wind_cg_e = ctx.wind.at(t, r_e);
+  const Eigen::Vector3d wind_cg_b = c_be * wind_cg_e;
   const bool spatial = ctx.wind.has_spatial_gust();
   for (std::size_t i = 0; i < ac.strips.size(); ++i)
-    ctx.wind_b[i] = spatial ? Eigen::Vector3d(c_be * ctx.wind.at(t, r_e + c_eb * ac.strips[i].r_b))
-                            : Eigen::Vector3d(c_be * wind_cg_e);
+    ctx.wind_b[i] =
+        spatial ? Eigen::Vector3d(c_be * ctx.wind.at(t, r_e + c_eb * ac.strips[i].r_b)) : wind_cg_b;
 
   models::AeroState as;
   as.v_b = x.segment<3>(StateLayout::kVelocity);
@@ -125,7 +126,7 @@ models::AeroState Dynamics::aero_state(double t, const Eigen::Ref<const Eigen::V
   as.cg_height_m = altitude;
   as.c_eb = c_eb;
   as.wind_b = ctx.wind_b.data();
-  as.wind_cg_b = c_be * wind_cg_e;
+  as.wind_cg_b = wind_cg_b;
   if (ac.aero.unsteady) {
     // Kuessner's function starts when the gust meets the leading edge, a quarter chord ahead.
     for (std::size_t i = 0; i < ac.strips.size(); ++i) {
@@ -266,12 +267,13 @@ void Dynamics::derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
   xdot(layout_.motor()) =
       models::motor_speed_derivative(motor, models::motor_speed_command(motor, u.throttle), n_rps);
 
-  // Air data for outputs.
+  // Air data for outputs: the airspeed and angle of attack at the CG as the aerodynamic loads
+  // computed them (from the same air-relative velocity).
   const Eigen::Vector3d v_air = v_b - as.wind_cg_b;
   rec.density_kgpm3 = atm.density_kgpm3;
-  rec.tas_mps = v_air.norm();
+  rec.tas_mps = rec.aero.airspeed_mps;
   rec.veas_mps = models::eas_from_tas(rec.tas_mps, atm.density_kgpm3);
-  rec.alpha_rad = std::atan2(v_air.z(), v_air.x());
+  rec.alpha_rad = rec.aero.alpha_rad;
   rec.beta_rad =
       rec.tas_mps > 1e-9 ? std::asin(std::clamp(v_air.y() / rec.tas_mps, -1.0, 1.0)) : 0.0;
 
