@@ -112,13 +112,14 @@ struct SurfacePass {
 
 // Strip i's deformed geometry, its air velocity and the angle it meets (the geometric one less
 // the downwash; with the unsteady model shifted by the lags' deficit, whose inputs and rates it
-// writes into `work` with the strip's position).
-StripFlow strip_flow(const SurfacePass& pass, std::size_t i, AeroWorkspace& work) {
+// writes into `work` with the strip's position). Written into f in place, the workspace's own
+// row of flows (a returned StripFlow was copied there).
+void fill_strip_flow(const SurfacePass& pass, std::size_t i, AeroWorkspace& work, StripFlow& f) {
   const AeroState& s = pass.state;
   const Strip& st = pass.aircraft.strips[i];
   const auto row = 6 * static_cast<Eigen::Index>(i);
   const auto lag_row = kUnsteadyStripStates * static_cast<Eigen::Index>(i);
-  StripFlow f;
+  f = StripFlow{};
   f.r = st.r_b + work.strip_motion.segment<3>(row);
   const Eigen::Vector3d theta = work.strip_motion.segment<3>(row + 3);
   Eigen::Vector3d v = s.v_b + s.omega_b.cross(f.r) + work.strip_rate.segment<3>(row);
@@ -139,7 +140,7 @@ StripFlow strip_flow(const SurfacePass& pass, std::size_t i, AeroWorkspace& work
       work.lag_input.segment<kUnsteadyStripStates>(lag_row).setZero();
       work.lag_rate.segment<kUnsteadyStripStates>(lag_row).setZero();
     }
-    return f;
+    return;
   }
   f.speed = std::sqrt(f.v2);
   f.phi = std::atan2(f.w, f.u) - pass.downwash_rad;
@@ -152,7 +153,7 @@ StripFlow strip_flow(const SurfacePass& pass, std::size_t i, AeroWorkspace& work
                 ? 0.0
                 : st.control_sign * s.controls_rad[static_cast<std::size_t>(st.control)];
   f.dcl = st.dcl_dcontrol * f.delta;
-  if (!pass.unsteady) return f;
+  if (!pass.unsteady) return;
   // Circulation from the wash at the three-quarter chord (motion, elastic motion, the control's
   // lift as its equivalent angle) through Wagner's function, and from the gust met at the leading
   // edge through Kuessner's. The lags shift the angle the polar sees by their deficit, so settled
@@ -188,7 +189,6 @@ StripFlow strip_flow(const SurfacePass& pass, std::size_t i, AeroWorkspace& work
   const double width_m = st.area_m2 / st.chord_m;
   f.apparent_force = -(rates.loads.apparent_mass_lift_npm * width_m) * f.zc;
   f.apparent_moment = (rates.loads.pitch_moment_ea_nmpm * width_m) * f.yc;
-  return f;
 }
 
 // One Newton step on a = phi - kappa * (c_l(a) + dcl); returns the step.
@@ -312,7 +312,7 @@ void compute_aero_loads(const Aircraft& aircraft, const AeroState& s,
     const auto first = static_cast<std::size_t>(surf.first_strip);
     const auto count = static_cast<std::size_t>(surf.strip_count);
     const std::span<StripFlow> flows(work.strip_flow.data() + first, count);
-    for (std::size_t j = 0; j < count; ++j) flows[j] = strip_flow(pass, first + j, work);
+    for (std::size_t j = 0; j < count; ++j) fill_strip_flow(pass, first + j, work, flows[j]);
     solve_effective_alphas(polar, flows);
     double cl_q_area = 0.0;
     double q_area = 0.0;
