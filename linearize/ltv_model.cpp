@@ -63,6 +63,43 @@ class GramianOde final : public iqc::MatrixOde {
   Eigen::MatrixXd aw_;
 };
 
+// Rows of C, each times its weight.
+Eigen::MatrixXd weighted_rows(const Eigen::MatrixXd& c, const std::vector<int>& rows,
+                              const std::vector<double>& weights) {
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(rows.size()), c.cols());
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    out.row(static_cast<Eigen::Index>(i)) = weights[i] * c.row(rows[i]);
+  return out;
+}
+
+// Q' = -(A'Q + QA + Cr'Cr), integrated from T towards t0: the Lyapunov operator of its
+// Jacobian is E -> K'E + EK with K = -A.
+class ObservabilityOde final : public iqc::MatrixOde {
+ public:
+  ObservabilityOde(const iqc::LtvSystem& sys, std::vector<int> outputs, std::vector<double> weights)
+      : sys_(sys), outputs_(std::move(outputs)), weights_(std::move(weights)) {}
+  std::string rhs(double t, const Eigen::MatrixXd& Q, Eigen::MatrixXd& F) override {
+    sys_.at(t, s_);
+    const Eigen::MatrixXd cr = weighted_rows(s_.C, outputs_, weights_);
+    qa_.noalias() = Q * s_.A;
+    F = -(qa_ + qa_.transpose());
+    F.noalias() -= cr.transpose() * cr;
+    return {};
+  }
+  std::string jacobian(double t, const Eigen::MatrixXd&, Eigen::MatrixXd& K) override {
+    sys_.at(t, s_);
+    K = -s_.A;
+    return {};
+  }
+
+ private:
+  const iqc::LtvSystem& sys_;
+  std::vector<int> outputs_;
+  std::vector<double> weights_;
+  iqc::StateSpaceSample s_;
+  Eigen::MatrixXd qa_;
+};
+
 double top_eigenvalue(const Eigen::MatrixXd& y) {
   if (y.rows() == 1) return y(0, 0);
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (y + y.transpose()));
@@ -241,6 +278,47 @@ GainEnvelope gain_envelope(const iqc::LtvSystem& system, const std::vector<int>&
     env.max_gain_time_s = tf_s;
   }
   return env;
+}
+
+ObservabilityIntegral observability_integral(const iqc::LtvSystem& system,
+                                             const std::vector<int>& final_outputs,
+                                             const std::vector<double>& final_weights,
+                                             const std::vector<int>& running_outputs,
+                                             const std::vector<double>& running_weights,
+                                             double t0_s, double tf_s, double rel_tol) {
+  HALE_DEMAND(final_outputs.size() == final_weights.size() &&
+                  running_outputs.size() == running_weights.size() && tf_s > t0_s,
+              "a weight for every output and a horizon");
+  ObservabilityIntegral out;
+  const int n = system.nx();
+  const Eigen::MatrixXd cf = weighted_rows(system.at(tf_s).C, final_outputs, final_weights);
+  Eigen::MatrixXd Q = cf.transpose() * cf;
+  ObservabilityOde ode(system, running_outputs, running_weights);
+  iqc::MatrixOdeOptions opt;
+  opt.rel_tol = rel_tol;
+  // The scale of Q: its final value, or what the running outputs add over the horizon.
+  double scale = cf.squaredNorm();
+  if (!running_outputs.empty())
+    scale = std::max(
+        scale, weighted_rows(system.at(tf_s).C, running_outputs, running_weights).squaredNorm() *
+                   (tf_s - t0_s));
+  opt.abs_tol = rel_tol * 1e-3 * std::max(scale, 1e-300) * (tf_s - t0_s);
+  out.gramian_integral = Eigen::MatrixXd::Zero(n, n);
+  double last_t = tf_s;
+  Eigen::MatrixXd last_q = Q;
+  const auto observer = [&](double t, const Eigen::MatrixXd& P) {
+    out.gramian_integral += 0.5 * (last_t - t) * (P + last_q);
+    last_t = t;
+    last_q = P;
+    return true;
+  };
+  const auto r = iqc::integrate_matrix_ode(ode, tf_s, t0_s, Q, opt, observer);
+  if (r.outcome != iqc::MatrixOdeOutcome::kReachedEnd) {
+    out.ok = false;
+    out.reason = "observability Gramian integration stopped at t = " + std::to_string(r.t) +
+                 " s: " + r.reason;
+  }
+  return out;
 }
 
 }  // namespace hale::linearize

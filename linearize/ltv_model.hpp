@@ -75,4 +75,22 @@ GainEnvelope gain_envelope(const iqc::LtvSystem& system, const std::vector<int>&
                            const std::vector<int>& outputs, double t0_s, double tf_s,
                            double rel_tol = 1e-7);
 
+// The integral over [t0, T] of the observability Gramian of a final-time output and running
+// outputs: -Q' = A'Q + QA + C_r'C_r, Q(T) = C_f(T)'C_f(T), integrated backward by the stiff matrix
+// integrator. x'Q(t)x is the energy the outputs show from the state x at t (|y_f(T)|^2 plus the
+// integral of |y_r|^2 to T): its integral over t weighs a state direction by how much it is seen
+// from anywhere on the horizon, the dual of GainEnvelope::gramian_integral. Each output row is
+// multiplied by its weight (the same number of weights as outputs).
+struct ObservabilityIntegral {
+  bool ok = true;
+  std::string reason;
+  Eigen::MatrixXd gramian_integral;
+};
+ObservabilityIntegral observability_integral(const iqc::LtvSystem& system,
+                                             const std::vector<int>& final_outputs,
+                                             const std::vector<double>& final_weights,
+                                             const std::vector<int>& running_outputs,
+                                             const std::vector<double>& running_weights,
+                                             double t0_s, double tf_s, double rel_tol = 1e-7);
+
 }  // namespace hale::linearize

@@ -2,6 +2,8 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <Eigen/QR>
+#include <Eigen/SVD>
 
 #include <algorithm>
 #include <cctype>
@@ -248,6 +250,165 @@ LtvModel project_lag_shapes(const LtvModel& model, const std::vector<LagShapes>&
     }
     out.models.push_back(residualise(t, slow, fast));
   }
+  return out;
+}
+
+namespace {
+
+// L with L L' = G for a symmetric positive semidefinite G (eigenvalues below zero, round-off of
+// the integration, taken as zero).
+Eigen::MatrixXd psd_factor(const Eigen::MatrixXd& g) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (g + g.transpose()));
+  return es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+}
+
+}  // namespace
+
+BalancedCoordinates balanced_coordinates(const Eigen::MatrixXd& p, const Eigen::MatrixXd& q,
+                                         int kept) {
+  const Eigen::Index n = p.rows();
+  HALE_DEMAND(p.cols() == n && q.rows() == n && q.cols() == n && kept >= 0 && kept <= n,
+              "two Gramians of one model and at most its order");
+  // x = S xs with s_i = (P_ii / Q_ii)^1/4 gives both Gramians the diagonal sqrt(P_ii Q_ii): states
+  // in metres, radians and m/s then have comparable entries before the eigen-decompositions
+  // (balancing itself does not depend on S).
+  Eigen::VectorXd s = Eigen::VectorXd::Ones(n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (p(i, i) > 0.0 && q(i, i) > 0.0) s(i) = std::pow(p(i, i) / q(i, i), 0.25);
+  const Eigen::MatrixXd ps = s.cwiseInverse().asDiagonal() * p * s.cwiseInverse().asDiagonal();
+  const Eigen::MatrixXd qs = s.asDiagonal() * q * s.asDiagonal();
+  const Eigen::MatrixXd lc = psd_factor(ps), lo = psd_factor(qs);
+  const Eigen::BDCSVD<Eigen::MatrixXd> svd(lo.transpose() * lc,
+                                           Eigen::ComputeFullU | Eigen::ComputeFullV);
+  BalancedCoordinates out;
+  out.singular_values = svd.singularValues();
+  // Only coordinates with a singular value clear of round-off can be balanced.
+  const double floor = 1e-13 * std::max(out.singular_values(0), 1e-300);
+  out.kept = kept;
+  while (out.kept > 0 && !(out.singular_values(out.kept - 1) > floor)) --out.kept;
+  const Eigen::VectorXd inv_sqrt = out.singular_values.head(out.kept).cwiseSqrt().cwiseInverse();
+  const Eigen::MatrixXd t1 = lc * svd.matrixV().leftCols(out.kept) * inv_sqrt.asDiagonal();
+  const Eigen::MatrixXd w1 = lo * svd.matrixU().leftCols(out.kept) * inv_sqrt.asDiagonal();
+  // The complement: an orthonormal basis of the null space of W1' (the last columns of the full
+  // Q of W1 = Q R), and W2' = T2'(I - T1 W1'), so that [W1'; W2'] [T1 T2] = I.
+  const Eigen::MatrixXd basis = Eigen::HouseholderQR<Eigen::MatrixXd>(w1).householderQ();
+  const Eigen::MatrixXd t2 = basis.rightCols(n - out.kept);
+  const Eigen::MatrixXd w2t =
+      t2.transpose() * (Eigen::MatrixXd::Identity(n, n) - t1 * w1.transpose());
+  out.to_model.resize(n, n);
+  out.to_model << t1, t2;
+  out.to_model = s.asDiagonal() * out.to_model;
+  out.from_model.resize(n, n);
+  out.from_model << w1.transpose(), w2t;
+  out.from_model = out.from_model * s.cwiseInverse().asDiagonal();
+  return out;
+}
+
+LtvModel reduce_in_balanced_coordinates(const LtvModel& model, const std::vector<int>& states,
+                                        const BalancedCoordinates& c,
+                                        BalancedElimination elimination) {
+  HALE_DEMAND(c.to_model.rows() == static_cast<Eigen::Index>(states.size()),
+              "balanced coordinates of the states listed");
+  std::vector<bool> balanced(static_cast<std::size_t>(model.models.front().nx()), false);
+  for (int i : states) balanced[static_cast<std::size_t>(i)] = true;
+  std::vector<int> slow, fast;
+  for (std::size_t i = 0; i < balanced.size(); ++i)
+    if (!balanced[i]) slow.push_back(static_cast<int>(i));
+  for (int k = 0; k < static_cast<int>(states.size()); ++k)
+    (k < c.kept ? slow : fast).push_back(states[static_cast<std::size_t>(k)]);
+  std::sort(slow.begin(), slow.end());
+  LtvModel out;
+  out.time_s = model.time_s;
+  for (const StateSpace& m : model.models) {
+    StateSpace t = m;
+    // Row block of the listed states: T^-1 (A, B); column block: (A, C) T.
+    for (Eigen::MatrixXd* x : {&t.a, &t.b}) {
+      const Eigen::MatrixXd r = c.from_model * rows(*x, states);
+      for (std::size_t k = 0; k < states.size(); ++k)
+        x->row(states[k]) = r.row(static_cast<Eigen::Index>(k));
+    }
+    for (Eigen::MatrixXd* x : {&t.a, &t.c}) {
+      const Eigen::MatrixXd r = cols(*x, states) * c.to_model;
+      for (std::size_t k = 0; k < states.size(); ++k)
+        x->col(states[k]) = r.col(static_cast<Eigen::Index>(k));
+    }
+    for (std::size_t k = 0; k < states.size(); ++k) {
+      char name[32];
+      std::snprintf(name, sizeof name, "balanced.z%02d", static_cast<int>(k) + 1);
+      t.state_names[static_cast<std::size_t>(states[k])] = name;
+    }
+    out.models.push_back(elimination == BalancedElimination::kResidualise
+                             ? residualise(t, slow, fast)
+                             : t.keep_states(slow));
+  }
+  return out;
+}
+
+namespace {
+
+double largest_real_part(const Eigen::MatrixXd& a) {
+  if (a.rows() == 0) return -1.0;
+  return Eigen::EigenSolver<Eigen::MatrixXd>(a, false).eigenvalues().real().maxCoeff();
+}
+
+}  // namespace
+
+BalancedReduction balanced_reduction(const LtvModel& model, const BalancedReductionRequest& q) {
+  BalancedReduction out;
+  const StateSpace& m0 = model.models.front();
+  const int n = m0.nx();
+  HALE_DEMAND(q.order > 0 && q.order <= n, "an order up to the model's");
+  const bool residualise_fast = q.elimination == BalancedElimination::kResidualise;
+  std::vector<int> balanced;
+  std::vector<int> physical;
+  for (int i = 0; i < n; ++i) {
+    bool read = false;
+    for (const StateSpace& m : model.models)
+      for (int y : q.final_outputs) read = read || m.c(y, i) != 0.0;
+    (residualise_fast && read ? physical : balanced).push_back(i);
+  }
+  for (int i : physical) out.physical_states.push_back(m0.state_names[static_cast<std::size_t>(i)]);
+  const int kept = q.order - static_cast<int>(physical.size());
+  if (kept < 0) {
+    out.ok = false;
+    out.reason = "order " + std::to_string(q.order) + " below the " +
+                 std::to_string(physical.size()) + " states the final outputs read";
+    return out;
+  }
+  const iqc::LtvSystem sys = to_ltv_system(model);
+  const GainEnvelope reach = gain_envelope(sys, q.inputs, q.final_outputs, q.t0_s, q.tf_s);
+  const ObservabilityIntegral seen = observability_integral(
+      sys, q.final_outputs, std::vector<double>(q.final_outputs.size(), 1.0), q.running_outputs,
+      std::vector<double>(q.running_outputs.size(), 1.0), q.t0_s, q.tf_s);
+  if (!reach.ok || !seen.ok) {
+    out.ok = false;
+    out.reason = "balancing Gramians: " + (reach.ok ? seen.reason : reach.reason);
+    return out;
+  }
+  out.coordinates = balanced_coordinates(sub(reach.gramian_integral, balanced, balanced),
+                                         sub(seen.gramian_integral, balanced, balanced), kept);
+  out.model = reduce_in_balanced_coordinates(model, balanced, out.coordinates, q.elimination);
+  // The fast block in balanced coordinates, as residualise() inverts it.
+  if (residualise_fast && out.coordinates.kept < static_cast<int>(balanced.size())) {
+    const Eigen::MatrixXd t2 = out.coordinates.to_model.rightCols(
+        static_cast<Eigen::Index>(balanced.size()) - out.coordinates.kept);
+    const Eigen::MatrixXd w2t = out.coordinates.from_model.bottomRows(t2.cols());
+    for (std::size_t k = 0; k < model.models.size(); ++k) {
+      const Eigen::MatrixXd a22 = w2t * sub(model.models[k].a, balanced, balanced) * t2;
+      const double rcond = Eigen::PartialPivLU<Eigen::MatrixXd>(a22).rcond();
+      if (!(rcond > 1e-12)) {
+        out.ok = false;
+        out.reason = "the eliminated balanced coordinates have a singular block at t = " +
+                     std::to_string(model.time_s[k]) + " s (reciprocal condition " +
+                     std::to_string(rcond) + ")";
+        return out;
+      }
+    }
+  }
+  for (std::size_t k = 0; k < model.models.size(); ++k)
+    if (largest_real_part(model.models[k].a) < 0.0 &&
+        !(largest_real_part(out.model.models[k].a) < 0.0))
+      ++out.grid_times_unstable;
   return out;
 }
 

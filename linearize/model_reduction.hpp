@@ -65,6 +65,63 @@ std::vector<LagShapes> lag_shapes(const LtvModel& model, const Eigen::MatrixXd& 
 // strips' lags). The model itself without shapes.
 LtvModel project_lag_shapes(const LtvModel& model, const std::vector<LagShapes>& shapes);
 
+// Balanced coordinates of an LTV model over a horizon, from two time-integrated Gramians: the
+// controllability one of the inputs (GainEnvelope::gramian_integral) and the observability one
+// of the outputs (observability_integral). Square-root balancing: with P = Lc Lc', Q = Lo Lo' and
+// Lo' Lc = U S V', the kept coordinates are x = T1 z1, z1 = W1' x with T1 = Lc V1 S1^-1/2 and
+// W1 = Lo U1 S1^-1/2 (W1'T1 = I), those of the largest S. The others complete T to an
+// invertible constant transformation, T2 spanning the null space of W1' and W2' = T2'(I - T1 W1'),
+// which is all residualisation and truncation need (their result depends only on the spaces).
+// A constant T is a state transformation of an LTV model at every grid time (no dT/dt term):
+// the question is only whether one T suits the whole horizon, which the reduction error answers.
+struct BalancedCoordinates {
+  Eigen::MatrixXd to_model;         // T: x = T z (n x n), the first `kept` columns balanced
+  Eigen::MatrixXd from_model;       // T^-1
+  Eigen::VectorXd singular_values;  // of the Gramians' product, descending (sqrt of eig(PQ))
+  int kept = 0;
+};
+BalancedCoordinates balanced_coordinates(const Eigen::MatrixXd& controllability,
+                                         const Eigen::MatrixXd& observability, int kept);
+
+enum class BalancedElimination {
+  kResidualise,  // z2' = 0: the frozen models' steady-state gains are kept
+  kTruncate,     // z2 = 0
+};
+
+// The model with the states listed (all of them, or a subset such as the lag states, the
+// Gramians then being the blocks of those states) replaced by their balanced coordinates, the
+// coordinates past `kept` eliminated; the other states stay as they are. The kept coordinates
+// are states "balanced.z01", ...
+LtvModel reduce_in_balanced_coordinates(const LtvModel& model, const std::vector<int>& states,
+                                        const BalancedCoordinates& coordinates,
+                                        BalancedElimination elimination);
+
+// The model reduced to `order` by one constant balanced projection over the horizon [t0, T]:
+// the Gramians are the time integrals of the controllability Gramian of `inputs` (each column
+// with weight 1: the model's own units) and of the observability Gramian of `final_outputs` at T
+// plus `running_outputs` over the horizon (weight 1 each), balanced, the weakest coordinates
+// eliminated. Residualising would give a final output feedthrough from the inputs through every
+// eliminated coordinate it reads; the states the final outputs read (the altitude for e) are
+// therefore kept as they are and only the others balanced, so that e stays without feedthrough
+// (an IQC requirement at T). Fails with a reason if residualisation's fast block is singular at
+// a grid time (reciprocal condition below 1e-12).
+struct BalancedReductionRequest {
+  std::vector<int> inputs, final_outputs, running_outputs;
+  double t0_s = 0.0, tf_s = 0.0;
+  int order = 0;
+  BalancedElimination elimination = BalancedElimination::kResidualise;
+};
+struct BalancedReduction {
+  bool ok = true;
+  std::string reason;
+  LtvModel model;
+  BalancedCoordinates coordinates;           // of the balanced states
+  std::vector<std::string> physical_states;  // kept in their own coordinates
+  int grid_times_unstable = 0;  // grid times where the full model is stable and the reduced not
+};
+BalancedReduction balanced_reduction(const LtvModel& model,
+                                     const BalancedReductionRequest& request);
+
 StateSpace residualise(const StateSpace& model, const std::vector<int>& slow,
                        const std::vector<int>& fast);
 LtvModel residualise(const LtvModel& model, const ReductionPlan& plan);
