@@ -15,15 +15,19 @@ namespace {
 int run_linearize(const std::vector<std::string>& args) {
   namespace po = hale::cli::po;
   po::options_description desc("options");
-  std::string scenario_file, out, campaign;
+  std::string scenario_file, out, campaign, reduction;
   int order = 0;
   double grid = 0.05, bound = 0.51, energy = 0.0, airspeed = 0.0, extra_delay = 0.0;
   std::vector<std::string> sets;
   desc.add_options()("scenario", po::value(&scenario_file)->required(), "scenario YAML file")(
       "out", po::value(&out)->required(), "output folder")(
       "order", po::value(&order)->default_value(0),
-      "reduce the analysis model to this order by residualising fast states (0: no reduction)")(
-      "grid-s", po::value(&grid)->default_value(0.05), "time step of the LTV grid [s]")(
+      "reduce the analysis model to this order (0: no reduction)")(
+      "reduction", po::value(&reduction)->default_value("groups"),
+      "how: groups (residualise physical state groups, fastest first), balanced (a constant "
+      "balanced projection over the horizon, weak coordinates residualised) or "
+      "balanced-truncated")("grid-s", po::value(&grid)->default_value(0.05),
+                            "time step of the LTV grid [s]")(
       "bound", po::value(&bound)->default_value(0.51), "disk bound b written into problem.yaml")(
       "campaign", po::value(&campaign),
       "campaign whose gusts the wind scaling must cover (default: ../campaigns/<scenario name>)")(
@@ -45,6 +49,7 @@ int run_linearize(const std::vector<std::string>& args) {
     return 0;
   hale::app::LinearizeRequest request;
   request.order = order;
+  request.reduction = reduction;
   request.grid_s = grid;
   request.bound = bound;
   if (vm.count("campaign")) request.campaign_file = campaign;
@@ -77,10 +82,16 @@ int run_linearize(const std::vector<std::string>& args) {
   std::cout << "states: plant " << a.plant.points.front().model.nx() << ", closed loop "
             << a.loop_full.models.front().nx() << ", needed by the channels "
             << a.loop.models.front().nx() << ", analysis model " << m.nx() << "\n";
-  if (!a.plan.fast.empty()) {
-    std::cout << "residualised:";
-    for (const auto& g : a.plan.residualised_groups) std::cout << " " << g << ";";
-    std::cout << "\nreduction error of e(T) relative to the full model: d -> e "
+  if (m.nx() < a.loop.models.front().nx()) {
+    if (!a.plan.residualised_groups.empty()) {
+      std::cout << "residualised:";
+      for (const auto& g : a.plan.residualised_groups) std::cout << " " << g << ";";
+      std::cout << "\n";
+    } else if (a.balanced.coordinates.singular_values.size() > 0) {
+      std::cout << "balanced: " << a.balanced.coordinates.kept << " coordinates kept of "
+                << a.balanced.coordinates.singular_values.size() << "\n";
+    }
+    std::cout << "reduction error of e(T) relative to the full model: d -> e "
               << a.reduction_d.relative_final << ", w -> e " << a.reduction_w.relative_final
               << "; w -> v (frozen, H-infinity) " << a.v_error_frozen << "\n";
     std::cout << "largest d -> e error over the horizon: " << a.reduction_d.error_envelope << " of "

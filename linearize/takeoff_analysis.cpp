@@ -80,6 +80,26 @@ ParameterChannel parameter_channel(const ParameterRange& range, const sim::Scena
 
 }  // namespace
 
+std::string reduction_method_name(ReductionMethod method) {
+  switch (method) {
+    case ReductionMethod::kPhysicalGroups:
+      return "groups";
+    case ReductionMethod::kBalancedResidualised:
+      return "balanced";
+    case ReductionMethod::kBalancedTruncated:
+      return "balanced-truncated";
+  }
+  return "";
+}
+
+ReductionMethod reduction_method(const std::string& name, const std::string& key) {
+  for (ReductionMethod m :
+       {ReductionMethod::kPhysicalGroups, ReductionMethod::kBalancedResidualised,
+        ReductionMethod::kBalancedTruncated})
+    if (reduction_method_name(m) == name) return m;
+  throw InputError("hale linearize", key, name, "groups, balanced or balanced-truncated");
+}
+
 TakeoffAnalysis analyse_takeoff(const sim::Scenario& sc, const TakeoffAnalysisSettings& settings) {
   const auto start = std::chrono::steady_clock::now();
   TakeoffAnalysis r;
@@ -162,8 +182,33 @@ TakeoffAnalysis analyse_takeoff(const sim::Scenario& sc, const TakeoffAnalysisSe
       r.lag_shapes = lag_shapes(r.loop, g.gramian_integral, settings.lag_shape_energy);
     }
     const LtvModel shaped = project_lag_shapes(r.loop, r.lag_shapes);
-    r.plan = plan_reduction(shaped, settings.order);
-    r.reduced = residualise(shaped, r.plan);
+    r.plan.requested_order = settings.order;
+    if (settings.reduction == ReductionMethod::kPhysicalGroups) {
+      r.plan = plan_reduction(shaped, settings.order);
+      r.reduced = residualise(shaped, r.plan);
+    } else {
+      // Balanced for what the IQC problem uses: every input (the disk's and the parameters' w,
+      // the wind d), e at T and the v outputs to the uncertainty over the horizon.
+      const StateSpace& m0 = shaped.models.front();
+      BalancedReductionRequest q;
+      for (int j = 0; j < m0.nu(); ++j) q.inputs.push_back(j);
+      q.final_outputs = {e_out};
+      for (int i = 0; i < m0.ny(); ++i)
+        if (i != e_out) q.running_outputs.push_back(i);
+      q.t0_s = r.t0_s;
+      q.tf_s = r.tf_s;
+      q.order = std::min(settings.order, m0.nx());
+      q.elimination = settings.reduction == ReductionMethod::kBalancedTruncated
+                          ? BalancedElimination::kTruncate
+                          : BalancedElimination::kResidualise;
+      r.balanced = balanced_reduction(shaped, q);
+      if (!r.balanced.ok) {
+        r.reason = "balanced reduction: " + r.balanced.reason;
+        return r;
+      }
+      r.reduced = r.balanced.model;
+    }
+    r.plan.achieved_order = r.reduced.models.front().nx();
   } else {
     r.plan.requested_order = settings.order;
     for (int i = 0; i < n; ++i) r.plan.slow.push_back(i);
@@ -242,7 +287,8 @@ nlohmann::json summary_json(const TakeoffAnalysis& a, const TakeoffAnalysisSetti
                           {"full_final_m", e.full_final},
                           {"relative_final", e.relative_final}};
   };
-  j["reduction"] = {{"requested_order", a.plan.requested_order},
+  j["reduction"] = {{"method", reduction_method_name(s.reduction)},
+                    {"requested_order", a.plan.requested_order},
                     {"order", a.plan.achieved_order},
                     {"residualised_groups", a.plan.residualised_groups},
                     {"per_unit_l2_input",
@@ -252,6 +298,14 @@ nlohmann::json summary_json(const TakeoffAnalysis& a, const TakeoffAnalysisSetti
                     {"d_to_e", channel_error(a.reduction_d)},
                     {"w_to_e", channel_error(a.reduction_w)},
                     {"w_to_v_frozen_relative_hinf", a.v_error_frozen}};
+  if (a.balanced.coordinates.singular_values.size() > 0) {
+    const Eigen::VectorXd& hsv = a.balanced.coordinates.singular_values;
+    j["reduction"]["balanced"] = {
+        {"physical_states", a.balanced.physical_states},
+        {"kept_coordinates", a.balanced.coordinates.kept},
+        {"singular_values", std::vector<double>(hsv.data(), hsv.data() + hsv.size())},
+        {"grid_times_unstable_where_full_is_stable", a.balanced.grid_times_unstable}};
+  }
   if (!a.lag_shapes.empty()) {
     nlohmann::json shapes = nlohmann::json::array();
     for (const LagShapes& g : a.lag_shapes)

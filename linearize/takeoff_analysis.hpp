@@ -24,6 +24,17 @@
 
 namespace hale::linearize {
 
+enum class ReductionMethod {
+  kPhysicalGroups,
+  kBalancedResidualised,
+  kBalancedTruncated,
+};
+
+// "groups", "balanced", "balanced-truncated" (the names of `hale linearize --reduction`).
+std::string reduction_method_name(ReductionMethod method);
+// The method of a name above; an InputError naming `key` otherwise.
+ReductionMethod reduction_method(const std::string& name, const std::string& key);
+
 struct TakeoffAnalysisSettings {
   double grid_s = 0.05;
   int order = 0;        // 0: keep every state the channels need
@@ -45,6 +56,10 @@ struct TakeoffAnalysisSettings {
   // Spanwise shapes of the unsteady lag groups (model_reduction.hpp, lag_shapes) kept when the
   // model is reduced: those with at least this fraction of their group's largest energy.
   double lag_shape_energy = 1e-3;
+  // How the model (with its lag shapes) is brought to `order`: residualising physical state
+  // groups fastest first (plan_reduction), or one constant balanced projection over the horizon
+  // from the Gramians of every input and of e(T) and the v outputs (balanced_reduction).
+  ReductionMethod reduction = ReductionMethod::kPhysicalGroups;
 };
 
 struct TakeoffAnalysis {
@@ -63,7 +78,8 @@ struct TakeoffAnalysis {
   std::vector<std::string> removed_states;
   std::vector<ParameterChannel> parameters;  // as in the loop, in the order of the settings
   std::vector<LagShapes> lag_shapes;         // of the unsteady model, when reduced
-  ReductionPlan plan;                        // on the model with the lag shapes
+  ReductionPlan plan;                        // on the model with the lag shapes (groups)
+  BalancedReduction balanced;                // of the model with the lag shapes (balanced)
   LtvModel reduced;                          // the analysis model written for the IQC engine
   ReductionError reduction;                  // [w; d] -> e
   ReductionError reduction_d;                // d -> e, the nominal channel

@@ -12,6 +12,7 @@ void check_linearize_request(const LinearizeRequest& r) {
   // The analysis model has a few dozen states; the takeoff a few tens of seconds, so a grid step
   // below a millisecond only multiplies the export's size.
   require_option_in("linearize", "--order", r.order, 0, 1000, "states (0: no reduction)");
+  linearize::reduction_method(r.reduction, "--reduction");
   require_option_in("linearize", "--grid-s", r.grid_s, 1e-3, 1.0, "s");
   if (!(r.bound > 0.0 && r.bound < 1.0))
     throw InputError("hale linearize", "--bound", std::to_string(r.bound),
@@ -29,6 +30,7 @@ linearize::TakeoffAnalysisSettings takeoff_analysis_settings(const LinearizeRequ
   linearize::TakeoffAnalysisSettings s;
   s.grid_s = r.grid_s;
   s.order = r.order;
+  s.reduction = linearize::reduction_method(r.reduction, "--reduction");
   s.bound = r.bound;
   s.extra_sensor_delay_s = r.extra_delay_s;
   s.wind.campaign_file =

@@ -21,6 +21,7 @@ namespace hale::app {
 // hale linearize: the options beside --scenario, --out and --set.
 struct LinearizeRequest {
   int order = 0;
+  std::string reduction = "groups";  // linearize::reduction_method_name
   double grid_s = 0.05;
   double bound = 0.51;
   std::optional<std::string> campaign_file;  // default: linearize::campaign_for_scenario

@@ -121,10 +121,9 @@ TEST(TakeoffAnalysis, UnreducedBoundAgreesWithTheReducedOne) {
               full.gamma, full.riccati_solves, full.seconds, reduced.gamma);
 }
 
-TEST(TakeoffAnalysis, ReducedResponseStaysWithinTheReportedError) {
-  const TakeoffAnalysis& a = analysis();
-  ASSERT_TRUE(a.ok) << a.reason;
-  ASSERT_FALSE(a.plan.fast.empty());
+// The reduced model's e, simulated beside the full model's for a doublet on w, a 1 - cos pulse
+// on d and both, stays within the reported error envelope times the input's L2 norm.
+void expect_response_within_reported_error(const TakeoffAnalysis& a) {
   EXPECT_GT(a.reduction.error_envelope, 0.0);
   // The envelope of the full model at T is its final-time gain from [w; d]: two methods.
   const int w = a.loop.models.front().input(loop_channel::kW);
@@ -158,6 +157,32 @@ TEST(TakeoffAnalysis, ReducedResponseStaysWithinTheReportedError) {
         << "w " << c.w_amplitude_rad << ", d " << c.d_amplitude_mps;
     EXPECT_GT(rf.outputs.col(e).cwiseAbs().maxCoeff(), 0.0);
   }
+}
+
+TEST(TakeoffAnalysis, ReducedResponseStaysWithinTheReportedError) {
+  const TakeoffAnalysis& a = analysis();
+  ASSERT_TRUE(a.ok) << a.reason;
+  ASSERT_FALSE(a.plan.fast.empty());
+  expect_response_within_reported_error(a);
+}
+
+// The balanced reduction (one constant projection over the horizon, weak coordinates
+// residualised) keeps the altitude, which e reads, as a state, so that e has no feedthrough;
+// its reduced model is stable wherever the full one is, and its response stays within its
+// reported error.
+TEST(TakeoffAnalysis, BalancedReductionKeepsEWithoutFeedthroughAndMeetsItsReportedError) {
+  TakeoffAnalysisSettings s;
+  s.order = 12;
+  s.reduction = ReductionMethod::kBalancedResidualised;
+  s.wind.campaign_file = campaign_for_scenario(takeoff_file());
+  const TakeoffAnalysis a = analyse_takeoff(sim::load_scenario(takeoff_file()), s);
+  ASSERT_TRUE(a.ok) << a.reason;
+  EXPECT_EQ(a.reduced.models.front().nx(), 12);
+  EXPECT_EQ(a.balanced.physical_states, std::vector<std::string>{"plant.z_e_m"});
+  EXPECT_EQ(a.balanced.grid_times_unstable, 0);
+  const int e = a.reduced.models.front().output(loop_channel::kE);
+  for (const StateSpace& m : a.reduced.models) EXPECT_EQ(m.d.row(e).cwiseAbs().maxCoeff(), 0.0);
+  expect_response_within_reported_error(a);
 }
 
 // The unsteady model's lag groups projected onto their spanwise shapes (order 45 of 129: the
