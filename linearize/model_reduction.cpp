@@ -379,7 +379,7 @@ BalancedReduction balanced_reduction(const LtvModel& model, const BalancedReduct
   const GainEnvelope reach = gain_envelope(sys, q.inputs, q.final_outputs, q.t0_s, q.tf_s);
   const ObservabilityIntegral seen = observability_integral(
       sys, q.final_outputs, std::vector<double>(q.final_outputs.size(), 1.0), q.running_outputs,
-      std::vector<double>(q.running_outputs.size(), 1.0), q.t0_s, q.tf_s);
+      std::vector<double>(q.running_outputs.size(), q.running_weight), q.t0_s, q.tf_s);
   if (!reach.ok || !seen.ok) {
     out.ok = false;
     out.reason = "balancing Gramians: " + (reach.ok ? seen.reason : reach.reason);

@@ -99,17 +99,20 @@ LtvModel reduce_in_balanced_coordinates(const LtvModel& model, const std::vector
 // The model reduced to `order` by one constant balanced projection over the horizon [t0, T]:
 // the Gramians are the time integrals of the controllability Gramian of `inputs` (each column
 // with weight 1: the model's own units) and of the observability Gramian of `final_outputs` at T
-// plus `running_outputs` over the horizon (weight 1 each), balanced, the weakest coordinates
-// eliminated. Residualising would give a final output feedthrough from the inputs through every
-// eliminated coordinate it reads; the states the final outputs read (the altitude for e) are
-// therefore kept as they are and only the others balanced, so that e stays without feedthrough
-// (an IQC requirement at T). Fails with a reason if residualisation's fast block is singular at
-// a grid time (reciprocal condition below 1e-12).
+// plus `running_outputs` over the horizon (weight `running_weight`), balanced, the weakest
+// coordinates eliminated. Residualising would give a final output feedthrough from the inputs
+// through every eliminated coordinate it reads; the states the final outputs read (the altitude for
+// e) are therefore kept as they are and only the others balanced, so that e stays without
+// feedthrough (an IQC requirement at T). Fails with a reason if residualisation's fast block is
+// singular at a grid time (reciprocal condition below 1e-12).
 struct BalancedReductionRequest {
   std::vector<int> inputs, final_outputs, running_outputs;
   double t0_s = 0.0, tf_s = 0.0;
   int order = 0;
   BalancedElimination elimination = BalancedElimination::kResidualise;
+  // Weight of the running outputs against the final ones in the observability Gramian: it trades
+  // the error of the final outputs against that of the running ones (docs/linearize.md).
+  double running_weight = 1.0;
 };
 struct BalancedReduction {
   bool ok = true;

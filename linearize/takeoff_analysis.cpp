@@ -198,6 +198,7 @@ TakeoffAnalysis analyse_takeoff(const sim::Scenario& sc, const TakeoffAnalysisSe
       q.t0_s = r.t0_s;
       q.tf_s = r.tf_s;
       q.order = std::min(settings.order, m0.nx());
+      q.running_weight = settings.balanced_v_weight;
       q.elimination = settings.reduction == ReductionMethod::kBalancedTruncated
                           ? BalancedElimination::kTruncate
                           : BalancedElimination::kResidualise;

@@ -60,6 +60,8 @@ struct TakeoffAnalysisSettings {
   // groups fastest first (plan_reduction), or one constant balanced projection over the horizon
   // from the Gramians of every input and of e(T) and the v outputs (balanced_reduction).
   ReductionMethod reduction = ReductionMethod::kPhysicalGroups;
+  // The balanced methods' weight of the v outputs against e(T) (BalancedReductionRequest).
+  double balanced_v_weight = 1.0;
 };
 
 struct TakeoffAnalysis {
