@@ -236,75 +236,53 @@ std::size_t LyapunovSolver::split_block(std::size_t b0, std::size_t b1) const {
   return m;
 }
 
-// Block (i, j) after all blocks above it in column j and left of it in row i, within [b0, b1):
-//   T_ii' X_ij + X_ij T_jj + 2 s X_ij = R_ij - sum_{k<i} T_ki' X_kj - sum_{k<j} X_ik T_kj.
-// For the whole matrix (b0 = 0) this is the unblocked Bartels-Stewart solve.
-void LyapunovSolver::symmetric_base(std::size_t b0, std::size_t b1) {
+// Block (bi, bj) of X (bi <= bj), mirrored into (bj, bi):
+//   T_ii' X_ij + X_ij T_jj + 2 s X_ij = R_ij - sum_{k<i} T_ki' X_kj - sum_{k<j} X_ik T_kj,
+// the first sum over the blocks from row_from, the second from col_from (the terms of the blocks
+// before them are in R already).
+void LyapunovSolver::solve_block(std::size_t bi, std::size_t bj, int row_from, int col_from) {
   const double* T = T_.data();
   double* Xd = X_.data();
   const auto ld = static_cast<std::ptrdiff_t>(T_.rows());
-  const int r0 = block_start_[b0];
+  const int r = block_start_[bi], p = block_start_[bi + 1] - r;
+  const int c = block_start_[bj], q = block_start_[bj + 1] - c;
   double local[4], x[4];
-  for (std::size_t bi = b0; bi < b1; ++bi) {
-    const int r = block_start_[bi], p = block_start_[bi + 1] - r;
-    for (std::size_t bj = bi; bj < b1; ++bj) {
-      const int c = block_start_[bj], q = block_start_[bj + 1] - c;
-      for (int b = 0; b < q; ++b)
-        for (int a = 0; a < p; ++a) {
-          const int i = r + a, j = c + b;
-          // R_ij - sum_{k<r} T(k, i) X(k, j) - sum_{k<c} X(k, i) T(k, j)   (X symmetric)
-          double v = i <= j ? rhs_(i, j) : rhs_(j, i);
-          const double* ti = T + ld * i;
-          const double* xj = Xd + ld * j;
-          double s0 = 0.0, s1 = 0.0;
-          for (int k = r0; k < r; ++k) s0 += ti[k] * xj[k];
-          const double* xi = Xd + ld * i;
-          const double* tj = T + ld * j;
-          for (int k = r0; k < c; ++k) s1 += xi[k] * tj[k];
-          local[a + p * b] = v - s0 - s1;
-        }
-      apply_block(block_lu_[pair_index(bi, bj)], local, x);
-      for (int b = 0; b < q; ++b)
-        for (int a = 0; a < p; ++a) {
-          X_(r + a, c + b) = x[a + p * b];
-          X_(c + b, r + a) = x[a + p * b];
-        }
+  for (int b = 0; b < q; ++b)
+    for (int a = 0; a < p; ++a) {
+      const int i = r + a, j = c + b;
+      // R_ij - sum T(k, i) X(k, j) - sum X(k, i) T(k, j)   (X symmetric: X(k, i) = X(i, k))
+      double v = i <= j ? rhs_(i, j) : rhs_(j, i);
+      const double* ti = T + ld * i;
+      const double* xj = Xd + ld * j;
+      double s0 = 0.0, s1 = 0.0;
+      for (int k = row_from; k < r; ++k) s0 += ti[k] * xj[k];
+      const double* xi = Xd + ld * i;
+      const double* tj = T + ld * j;
+      for (int k = col_from; k < c; ++k) s1 += xi[k] * tj[k];
+      local[a + p * b] = v - s0 - s1;
     }
-  }
+  apply_block(block_lu_[pair_index(bi, bj)], local, x);
+  for (int b = 0; b < q; ++b)
+    for (int a = 0; a < p; ++a) {
+      X_(r + a, c + b) = x[a + p * b];
+      X_(c + b, r + a) = x[a + p * b];
+    }
 }
 
-// The same for the blocks I = [i0, i1) before J = [j0, j1), the sums within I and J.
+// The blocks (i, j >= i) of [b0, b1) in order. For the whole matrix (b0 = 0) this is the
+// unblocked Bartels-Stewart solve.
+void LyapunovSolver::symmetric_base(std::size_t b0, std::size_t b1) {
+  const int r0 = block_start_[b0];
+  for (std::size_t bi = b0; bi < b1; ++bi)
+    for (std::size_t bj = bi; bj < b1; ++bj) solve_block(bi, bj, r0, r0);
+}
+
+// The blocks I = [i0, i1) before J = [j0, j1), the sums within I and J.
 void LyapunovSolver::sylvester_base(std::size_t i0, std::size_t i1, std::size_t j0,
                                     std::size_t j1) {
-  const double* T = T_.data();
-  double* Xd = X_.data();
-  const auto ld = static_cast<std::ptrdiff_t>(T_.rows());
-  const int ri0 = block_start_[i0], cj0 = block_start_[j0];
-  double local[4], x[4];
-  for (std::size_t bi = i0; bi < i1; ++bi) {
-    const int r = block_start_[bi], p = block_start_[bi + 1] - r;
-    for (std::size_t bj = j0; bj < j1; ++bj) {
-      const int c = block_start_[bj], q = block_start_[bj + 1] - c;
-      for (int b = 0; b < q; ++b)
-        for (int a = 0; a < p; ++a) {
-          const int i = r + a, j = c + b;
-          const double* ti = T + ld * i;
-          const double* xj = Xd + ld * j;
-          double s0 = 0.0, s1 = 0.0;
-          for (int k = ri0; k < r; ++k) s0 += ti[k] * xj[k];
-          const double* xi = Xd + ld * i;  // X(k, i) = X(i, k), mirrored
-          const double* tj = T + ld * j;
-          for (int k = cj0; k < c; ++k) s1 += xi[k] * tj[k];
-          local[a + p * b] = rhs_(i, j) - s0 - s1;
-        }
-      apply_block(block_lu_[pair_index(bi, bj)], local, x);
-      for (int b = 0; b < q; ++b)
-        for (int a = 0; a < p; ++a) {
-          X_(r + a, c + b) = x[a + p * b];
-          X_(c + b, r + a) = x[a + p * b];
-        }
-    }
-  }
+  for (std::size_t bi = i0; bi < i1; ++bi)
+    for (std::size_t bj = j0; bj < j1; ++bj)
+      solve_block(bi, bj, block_start_[i0], block_start_[j0]);
 }
 
 }  // namespace hale::iqc

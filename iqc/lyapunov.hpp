@@ -36,6 +36,7 @@ class LyapunovSolver {
   [[nodiscard]] std::size_t split_block(std::size_t b0, std::size_t b1) const;
   void solve_symmetric_blocks(std::size_t b0, std::size_t b1);
   void solve_sylvester_blocks(std::size_t i0, std::size_t i1, std::size_t j0, std::size_t j1);
+  void solve_block(std::size_t bi, std::size_t bj, int row_from, int col_from);
   void symmetric_base(std::size_t b0, std::size_t b1);
   void sylvester_base(std::size_t i0, std::size_t i1, std::size_t j0, std::size_t j1);
 

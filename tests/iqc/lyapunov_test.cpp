@@ -25,9 +25,12 @@
 #include <unsupported/Eigen/KroneckerProduct>
 
 #include "common/random.hpp"
+#include "tests/support/random_matrices.hpp"
 
 namespace hale::iqc {
 namespace {
+
+using hale::testing::gaussian;
 
 constexpr double kResidualTol = 1e-13;   // relative residual (backward error) of the solver
 constexpr double kAgreementTol = 1e-10;  // relative difference to the Kronecker solve
@@ -49,13 +52,6 @@ const char* kind_name(Kind k) {
       return "defective";
   }
   return "";
-}
-
-Eigen::MatrixXd gaussian(RandomEngine& rng, Eigen::Index rows, Eigen::Index cols) {
-  Eigen::MatrixXd m(rows, cols);
-  for (Eigen::Index j = 0; j < cols; ++j)
-    for (Eigen::Index i = 0; i < rows; ++i) m(i, j) = standard_normal(rng);
-  return m;
 }
 
 Eigen::MatrixXd random_orthogonal(RandomEngine& rng, Eigen::Index n) {

@@ -27,35 +27,20 @@
 #include "common/random.hpp"
 #include "linearize/ltv_model.hpp"
 #include "linearize/model_reduction.hpp"
+#include "tests/support/named_state_space.hpp"
+#include "tests/support/random_matrices.hpp"
 
 namespace hale::linearize {
 namespace {
+
+using hale::testing::gaussian;
+using hale::testing::named;
 
 constexpr double kBalancedTol = 1e-8;       // balanced Gramians, relative to sigma_1
 constexpr double kDcRelTol = 1e-9;          // DC gain kept by residualisation
 constexpr double kBoundSlack = 1e-6;        // frequency sweep below the true H-infinity norm
 constexpr double kIntegralRelTol = 2e-4;    // trapezoidal rule over the integrator's steps (2.5e-5)
 constexpr double kExactResponseTol = 1e-6;  // two simulations at rel_tol 1e-10, relative to peak
-
-Eigen::MatrixXd gaussian(RandomEngine& rng, Eigen::Index rows, Eigen::Index cols) {
-  Eigen::MatrixXd m(rows, cols);
-  for (Eigen::Index j = 0; j < cols; ++j)
-    for (Eigen::Index i = 0; i < rows; ++i) m(i, j) = standard_normal(rng);
-  return m;
-}
-
-StateSpace named(Eigen::MatrixXd a, Eigen::MatrixXd b, Eigen::MatrixXd c, Eigen::MatrixXd d) {
-  StateSpace s;
-  s.a = std::move(a);
-  s.b = std::move(b);
-  s.c = std::move(c);
-  s.d = std::move(d);
-  for (int i = 0; i < s.nx(); ++i) s.state_names.push_back("x" + std::to_string(i));
-  for (int i = 0; i < s.nu(); ++i) s.input_names.push_back("u" + std::to_string(i));
-  for (int i = 0; i < s.ny(); ++i) s.output_names.push_back("y" + std::to_string(i));
-  s.validate();
-  return s;
-}
 
 // X with K X + X K' = R, by the Kronecker form (I (x) K + K (x) I) vec X = vec R.
 Eigen::MatrixXd lyapunov(const Eigen::MatrixXd& k, const Eigen::MatrixXd& r) {

@@ -22,31 +22,16 @@
 
 #include "common/random.hpp"
 #include "linearize/model_reduction.hpp"
+#include "tests/support/named_state_space.hpp"
+#include "tests/support/random_matrices.hpp"
 
 namespace hale::linearize {
 namespace {
 
+using hale::testing::gaussian;
+using hale::testing::named;
+
 constexpr double kDcRelTol = 1e-10;
-
-Eigen::MatrixXd gaussian(RandomEngine& rng, Eigen::Index rows, Eigen::Index cols) {
-  Eigen::MatrixXd m(rows, cols);
-  for (Eigen::Index j = 0; j < cols; ++j)
-    for (Eigen::Index i = 0; i < rows; ++i) m(i, j) = standard_normal(rng);
-  return m;
-}
-
-StateSpace named(Eigen::MatrixXd a, Eigen::MatrixXd b, Eigen::MatrixXd c, Eigen::MatrixXd d) {
-  StateSpace s;
-  s.a = std::move(a);
-  s.b = std::move(b);
-  s.c = std::move(c);
-  s.d = std::move(d);
-  for (int i = 0; i < s.nx(); ++i) s.state_names.push_back("x" + std::to_string(i));
-  for (int i = 0; i < s.nu(); ++i) s.input_names.push_back("u" + std::to_string(i));
-  for (int i = 0; i < s.ny(); ++i) s.output_names.push_back("y" + std::to_string(i));
-  s.validate();
-  return s;
-}
 
 Eigen::MatrixXd dc_gain(const StateSpace& m) {
   if (m.nx() == 0) return m.d;
