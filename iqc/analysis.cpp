@@ -365,6 +365,14 @@ struct SearchContext {
   [[nodiscard]] RdeResult solve(const Eigen::MatrixXd& M, double g, const RdeOptions& rde) const {
     return solve_rde(H, sz, M, g, p.metric, p.horizon, rde);
   }
+  // How far a multiplier without a feasible gamma is from one, for L-SHADE's feasibility rule:
+  // the share of the horizon the backward Riccati solution did not reach (it fails at time_s).
+  // A solve stopped by its step limit says nothing about that.
+  [[nodiscard]] double violation(const RdeResult& failed) const {
+    if (failed.status == RdeStatus::kStepLimit) return std::numeric_limits<double>::infinity();
+    const double span = p.horizon.tf_s - p.horizon.t0_s;
+    return std::clamp((failed.time_s - p.horizon.t0_s) / span, 0.0, 1.0);
+  }
 };
 
 // A member's value from a search: the gamma found, the margin slope for its children.
@@ -397,7 +405,10 @@ LazyObjective member_objective(SearchContext& x) {
       if (!(g > x.lower)) return v;  // cannot beat the parent: the nominal gain is a lower bound
       const RdeResult probe = x.solve(M, g, x.lshade_rde);
       x.member_solves += 1;
-      if (!probe.feasible()) return v;
+      if (!probe.feasible()) {
+        if (!std::isfinite(parent.value)) v.violation = x.violation(probe);
+        return v;
+      }
       from.upper = g;
       from.upper_margin = probe.margin;
       from.slope_hint = parent.aux;
@@ -406,7 +417,9 @@ LazyObjective member_objective(SearchContext& x) {
     x.member_solves += r.solves;
     if (!r.feasible && !parent.beats && r.last_infeasible.status == RdeStatus::kStepLimit)
       x.step_limited.store(true);
-    return member_value(r, parent);
+    LazyValue value = member_value(r, parent);
+    if (!r.feasible) value.violation = x.violation(r.last_infeasible);
+    return value;
   };
 }
 

@@ -14,16 +14,43 @@ namespace hale::iqc {
 namespace {
 
 // A member whose value is unknown (it did not beat the best member when it was first tested)
-// ranks last, below every member with a value; its trials must beat the best member.
+// ranks last, below every member with a value; its trials must beat the best member. Among
+// members without a value, a smaller violation ranks first (Deb's feasibility rule).
 struct Member {
   std::vector<double> x;
   double f = std::numeric_limits<double>::infinity();
   double aux = std::numeric_limits<double>::quiet_NaN();
+  double violation = std::numeric_limits<double>::infinity();
   [[nodiscard]] bool resolved() const { return std::isfinite(f); }
+  [[nodiscard]] bool ranks_before(const Member& other) const {
+    if (resolved() || other.resolved()) return f < other.f;
+    return violation < other.violation;
+  }
   [[nodiscard]] LazyValue as_parent(const Member& best) const {
     return resolved() ? LazyValue{f, true, aux} : LazyValue{best.f, true, best.aux};
   }
+  // Takes the value (or, without one, the violation) of an evaluation at x.
+  void take(std::vector<double> at, const LazyValue& v) {
+    x = std::move(at);
+    f = v.beats ? v.value : std::numeric_limits<double>::infinity();
+    violation = v.beats ? 0.0 : v.violation;
+    if (v.beats && std::isfinite(v.aux)) aux = v.aux;
+  }
 };
+
+// Whether an evaluation against its parent replaces the member: a value that beats (or ties) the
+// parent's, or, while the parent has no value, a smaller violation. `gain` is the improvement
+// that weights the success in the parameter memory.
+bool replaces(const LazyValue& trial, const LazyValue& parent, const Member& member, double& gain) {
+  if (trial.beats && trial.value <= parent.value) {
+    gain = std::isfinite(parent.value) ? parent.value - trial.value : 1.0;
+    return true;
+  }
+  if (trial.beats || std::isfinite(parent.value) || !(trial.violation <= member.violation))
+    return false;
+  gain = std::isfinite(member.violation) ? member.violation - trial.violation : 1.0;
+  return true;
+}
 
 // Cauchy(location, scale) from one uniform draw.
 double cauchy(RandomEngine& rng, double location, double scale) {
@@ -32,6 +59,17 @@ double cauchy(RandomEngine& rng, double location, double scale) {
 
 std::size_t pick(RandomEngine& rng, std::size_t n) {
   return std::min(static_cast<std::size_t>(uniform01(rng) * static_cast<double>(n)), n - 1);
+}
+
+// Whether the best member improved on the last generation's: its value by the relative
+// resolution of its magnitude (for a negative best, b (1 - s) would lie above b and count every
+// generation as an improvement), or, while neither has a value, its violation by that resolution.
+bool improved(const Member& after, const Member& before, double resolution) {
+  if (!after.resolved()) return after.violation < before.violation * (1.0 - resolution);
+  if (!before.resolved()) return true;
+  const double threshold =
+      before.f >= 0.0 ? before.f * (1.0 - resolution) : before.f * (1.0 + resolution);
+  return after.f < threshold;
 }
 
 double weighted_lehmer_mean(const std::vector<double>& s, const std::vector<double>& w) {
@@ -87,8 +125,7 @@ LshadeResult lshade_minimize(const LazyObjective& objective, const std::vector<P
     // as its threshold, so its trials must beat that). This skips a full bisection per initial
     // member.
     const auto first = evaluate_all({pop[0].x}, {LazyValue{}});
-    pop[0].f = first[0].value;
-    pop[0].aux = first[0].aux;
+    pop[0].take(pop[0].x, first[0]);
     std::size_t best = 0;
     std::size_t evaluated = 1;  // members evaluated (fewer than the population after a Ctrl-C)
     const auto batch = static_cast<std::size_t>(std::max(opt.init_batch, 1));
@@ -99,15 +136,9 @@ LshadeResult lshade_minimize(const LazyObjective& objective, const std::vector<P
       for (std::size_t i = b; i < e; ++i) xs.push_back(pop[i].x);
       const LazyValue parent = pop[best].as_parent(pop[best]);
       const auto vals = evaluate_all(xs, std::vector<LazyValue>(xs.size(), parent));
-      for (std::size_t i = b; i < e; ++i) {
-        const LazyValue& v = vals[i - b];
-        if (v.beats) {
-          pop[i].f = v.value;
-          pop[i].aux = v.aux;
-        }
-      }
+      for (std::size_t i = b; i < e; ++i) pop[i].take(pop[i].x, vals[i - b]);
       for (std::size_t i = b; i < e; ++i)
-        if (pop[i].f < pop[best].f) best = i;
+        if (pop[i].ranks_before(pop[best])) best = i;
     }
     result.evaluations += static_cast<int>(evaluated);
   }
@@ -121,9 +152,10 @@ LshadeResult lshade_minimize(const LazyObjective& objective, const std::vector<P
   auto best_index = [&]() {
     std::size_t b = 0;
     for (std::size_t i = 1; i < pop.size(); ++i)
-      if (pop[i].f < pop[b].f) b = i;
+      if (pop[i].ranks_before(pop[b])) b = i;
     return b;
   };
+  auto by_rank = [&](std::size_t a, std::size_t b) { return pop[a].ranks_before(pop[b]); };
 
   int stalled = 0;  // generations without an improvement of the best above the resolution
   // Mutation draws r1 != i and r2 != i, r1: with fewer than 3 members (and an empty archive) no r2
@@ -131,12 +163,11 @@ LshadeResult lshade_minimize(const LazyObjective& objective, const std::vector<P
   while (D > 0 && result.evaluations < max_nfe && pop.size() >= 3) {
     if (opt.stall_generations > 0 && stalled >= opt.stall_generations) break;
     if (interrupt_requested()) break;
-    const double best_before = pop[best_index()].f;
+    const Member best_before = pop[best_index()];
     const std::size_t np = pop.size();
     std::vector<std::size_t> order(np);
     std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return pop[a].f < pop[b].f; });
+    std::stable_sort(order.begin(), order.end(), by_rank);
     if (opt.stop_relative_spread > 0.0) {
       const double fb = pop[order.front()].f, fw = pop[order.back()].f;
       if (std::isfinite(fw) && fw - fb <= opt.stop_relative_spread * std::abs(fb)) break;
@@ -184,18 +215,15 @@ LshadeResult lshade_minimize(const LazyObjective& objective, const std::vector<P
 
     std::vector<double> s_cr, s_f, s_w;
     for (std::size_t i = 0; i < np; ++i) {
-      const double parent_value = parents[i].value;
-      if (!vals[i].beats || !(vals[i].value <= parent_value)) continue;
-      if (vals[i].value < parent_value) {
+      double gain = 0.0;
+      if (!replaces(vals[i], parents[i], pop[i], gain)) continue;
+      if (gain > 0.0) {
         archive.push_back(pop[i].x);
         s_cr.push_back(cr[i]);
         s_f.push_back(f[i]);
-        const double gain = std::isfinite(parent_value) ? parent_value - vals[i].value : 1.0;
         s_w.push_back(gain);
       }
-      pop[i].x = trials[i];
-      pop[i].f = vals[i].value;
-      if (std::isfinite(vals[i].aux)) pop[i].aux = vals[i].aux;
+      pop[i].take(trials[i], vals[i]);
     }
     if (!s_f.empty()) {
       const double total = std::accumulate(s_w.begin(), s_w.end(), 0.0);
@@ -216,8 +244,7 @@ LshadeResult lshade_minimize(const LazyObjective& objective, const std::vector<P
     if (np_next < pop.size()) {
       std::vector<std::size_t> idx(pop.size());
       std::iota(idx.begin(), idx.end(), 0);
-      std::stable_sort(idx.begin(), idx.end(),
-                       [&](std::size_t a, std::size_t b) { return pop[a].f < pop[b].f; });
+      std::stable_sort(idx.begin(), idx.end(), by_rank);
       idx.resize(np_next);
       std::sort(idx.begin(), idx.end());
       std::vector<Member> kept;
@@ -229,14 +256,7 @@ LshadeResult lshade_minimize(const LazyObjective& objective, const std::vector<P
     while (archive.size() > archive_max)
       archive.erase(archive.begin() + static_cast<long>(pick(rng, archive.size())));
     ++result.generations;
-    const double best_after = pop[best_index()].f;
-    // Improved by the relative resolution of the best's magnitude (for a negative best, b (1 - s)
-    // would lie above b and count every generation as an improvement).
-    const double threshold = best_before >= 0.0 ? best_before * (1.0 - opt.stop_relative_spread)
-                                                : best_before * (1.0 + opt.stop_relative_spread);
-    const bool improved =
-        std::isfinite(best_after) && (!std::isfinite(best_before) || best_after < threshold);
-    stalled = improved ? 0 : stalled + 1;
+    stalled = improved(pop[best_index()], best_before, opt.stop_relative_spread) ? 0 : stalled + 1;
   }
 
   const std::size_t b = best_index();
@@ -245,6 +265,61 @@ LshadeResult lshade_minimize(const LazyObjective& objective, const std::vector<P
   result.best_aux = pop[b].aux;
   return result;
 }
+
+namespace {
+
+// A neighbour of the polish's current point in search coordinates, and the step of the current
+// coordinate system that made it: `axis` and `sign` (axis -1: the pattern move).
+struct Neighbour {
+  std::vector<double> theta;
+  int axis = -1;
+  double sign = 0.0;
+};
+
+// The search coordinates and steps relative to the box widths: the polish's default system.
+PolishCoordinates box_coordinates(const std::vector<ParameterSpec>& box) {
+  PolishCoordinates c;
+  c.to_linear = [&box](const std::vector<double>& theta, std::vector<double>& y,
+                       std::vector<double>& scale) {
+    y = theta;
+    scale.resize(box.size());
+    for (std::size_t j = 0; j < box.size(); ++j) scale[j] = box[j].upper - box[j].lower;
+  };
+  c.to_theta = [](const std::vector<double>& y, std::vector<double>& theta) {
+    theta = y;
+    return true;
+  };
+  return c;
+}
+
+// The point reached by taking every winning axis step of one system at once (one step per axis:
+// the neighbour with the higher score where both signs won), in search coordinates; empty unless
+// at least two axes won. Where the objective is nearly separable the steps' gains add up, so
+// one probe moves the point along all of them instead of one axis per iteration.
+std::vector<double> combined_step(const PolishCoordinates& c, const std::vector<double>& from,
+                                  double h, const std::vector<Neighbour>& xs,
+                                  const std::vector<PolishProbe>& probes,
+                                  const std::vector<std::size_t>& winners) {
+  std::vector<double> y, scale, theta;
+  c.to_linear(from, y, scale);
+  std::vector<double> sign(y.size(), 0.0), score(y.size(), 0.0);
+  int axes = 0;
+  for (std::size_t k : winners) {
+    if (xs[k].axis < 0) continue;
+    const auto a = static_cast<std::size_t>(xs[k].axis);
+    if (sign[a] == 0.0) ++axes;
+    if (sign[a] == 0.0 || probes[k].score > score[a]) {
+      sign[a] = xs[k].sign;
+      score[a] = probes[k].score;
+    }
+  }
+  if (axes < 2) return {};
+  for (std::size_t a = 0; a < y.size(); ++a) y[a] += sign[a] * h * scale[a];
+  if (!c.to_theta(y, theta)) return {};
+  return theta;
+}
+
+}  // namespace
 
 LshadeResult compass_polish(const PolishObjective& objective, const std::vector<ParameterSpec>& box,
                             const LshadeResult& start, const PolishOptions& opt,
@@ -255,56 +330,44 @@ LshadeResult compass_polish(const PolishObjective& objective, const std::vector<
   const std::size_t D = box.size();
   if (D == 0 || !std::isfinite(start.best_value)) return result;
   std::vector<PolishCoordinates> systems = coordinates;
-  if (systems.empty()) {
-    // The search coordinates, steps relative to the box widths.
-    PolishCoordinates c;
-    c.to_linear = [&box, D](const std::vector<double>& theta, std::vector<double>& y,
-                            std::vector<double>& scale) {
-      y = theta;
-      scale.resize(D);
-      for (std::size_t j = 0; j < D; ++j) scale[j] = box[j].upper - box[j].lower;
-    };
-    c.to_theta = [](const std::vector<double>& y, std::vector<double>& theta) {
-      theta = y;
-      return true;
-    };
-    systems.push_back(c);
-  }
+  if (systems.empty()) systems.push_back(box_coordinates(box));
+  const auto clamped = [&](std::vector<double> theta) {
+    for (std::size_t j = 0; j < D; ++j) theta[j] = std::clamp(theta[j], box[j].lower, box[j].upper);
+    return theta;
+  };
   double h = opt.initial_step;
   int failures = 0;          // consecutive iterations without a better neighbour
   std::vector<double> move;  // last successful step (search coordinates)
   for (int it = 0; it < opt.max_iterations && !interrupt_requested(); ++it) {
-    // Neighbours along the coordinates of every system and, after a successful step, the point
+    const PolishCoordinates& c = systems[static_cast<std::size_t>(it) % systems.size()];
+    // Neighbours along the coordinates of the system and, after a successful step, the point
     // one more such step ahead (Hooke-Jeeves pattern move), clamped into the box.
-    std::vector<std::vector<double>> xs;
-    bool pattern_first = false;  // xs[0] is the pattern move
-    auto add = [&](std::vector<double> theta) {
-      for (std::size_t j = 0; j < D; ++j)
-        theta[j] = std::clamp(theta[j], box[j].lower, box[j].upper);
-      if (theta == result.best_x) return;
-      for (const auto& x : xs)
-        if (x == theta) return;
-      xs.push_back(std::move(theta));
+    std::vector<Neighbour> xs;
+    auto known = [&](const std::vector<double>& theta) {
+      return theta == result.best_x || std::any_of(xs.begin(), xs.end(), [&](const Neighbour& n) {
+               return n.theta == theta;
+             });
+    };
+    auto add = [&](std::vector<double> theta, int axis, double sign) {
+      theta = clamped(std::move(theta));
+      if (!known(theta)) xs.push_back({std::move(theta), axis, sign});
     };
     if (!move.empty()) {
       std::vector<double> theta = result.best_x;
       for (std::size_t j = 0; j < D; ++j) theta[j] += move[j];
-      add(std::move(theta));
-      pattern_first = !xs.empty();
+      add(std::move(theta), -1, 0.0);
     }
     {
-      const PolishCoordinates& c = systems[static_cast<std::size_t>(it) % systems.size()];
       std::vector<double> y, scale, theta;
       c.to_linear(result.best_x, y, scale);
       for (std::size_t j = 0; j < y.size(); ++j)
         for (double sign : {1.0, -1.0}) {
           std::vector<double> yy = y;
           yy[j] += sign * h * scale[j];
-          if (c.to_theta(yy, theta)) add(theta);
+          if (c.to_theta(yy, theta)) add(theta, static_cast<int>(j), sign);
         }
     }
-    // One test of each at the level the current point must be beaten by, in parallel; then the
-    // values of the (at most `resolve`) feasible ones with the highest scores.
+    // One test of each at the level the current point must be beaten by, in parallel.
     const double level = result.best_value * (1.0 - opt.rel_tol);
     std::vector<PolishProbe> probes(xs.size());
     const long n = static_cast<long>(xs.size());
@@ -312,7 +375,7 @@ LshadeResult compass_polish(const PolishObjective& objective, const std::vector<
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
     for (long i = 0; i < n; ++i) {
       const auto k = static_cast<std::size_t>(i);
-      probes[k] = objective.probe(xs[k], level);
+      probes[k] = objective.probe(xs[k].theta, level);
     }
     result.evaluations += static_cast<int>(xs.size());
     ++result.generations;
@@ -322,27 +385,45 @@ LshadeResult compass_polish(const PolishObjective& objective, const std::vector<
     std::stable_sort(winners.begin(), winners.end(), [&](std::size_t a, std::size_t b) {
       return probes[a].score > probes[b].score;
     });
-    if (winners.size() > static_cast<std::size_t>(std::max(opt.resolve, 1)))
-      winners.resize(static_cast<std::size_t>(std::max(opt.resolve, 1)));
-    const LazyValue parent{result.best_value, true, result.best_aux};
-    std::vector<LazyValue> vals(winners.size());
-    const long nw = static_cast<long>(winners.size());
-    const int resolve_threads = bounded_threads(opt.threads, omp_get_max_threads(), nw);
-#pragma omp parallel for schedule(dynamic, 1) num_threads(resolve_threads)
-    for (long i = 0; i < nw; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      vals[k] = objective.resolve(xs[winners[k]], level, probes[winners[k]], parent);
+    // Values for the (at most `resolve`) feasible ones with the highest scores; with the combined
+    // step, it takes the last of those places and is tested first.
+    auto resolve = static_cast<std::size_t>(std::max(opt.resolve, 1));
+    std::vector<double> combined;
+    if (opt.combine && resolve > 1) {
+      combined = combined_step(c, result.best_x, h, xs, probes, winners);
+      if (!combined.empty()) combined = clamped(std::move(combined));
+      if (!combined.empty() && known(combined)) combined.clear();
+      if (!combined.empty()) --resolve;
     }
-    std::size_t best = winners.size();
-    for (std::size_t k = 0; k < winners.size(); ++k)
+    if (winners.size() > resolve) winners.resize(resolve);
+    std::vector<std::vector<double>> candidates;
+    for (std::size_t k : winners) candidates.push_back(xs[k].theta);
+    if (!combined.empty()) candidates.push_back(combined);
+    const LazyValue parent{result.best_value, true, result.best_aux};
+    std::vector<LazyValue> vals(candidates.size());
+    const long nc = static_cast<long>(candidates.size());
+    const int resolve_threads = bounded_threads(opt.threads, omp_get_max_threads(), nc);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(resolve_threads)
+    for (long i = 0; i < nc; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      if (k < winners.size()) {
+        vals[k] = objective.resolve(candidates[k], level, probes[winners[k]], parent);
+        continue;
+      }
+      const PolishProbe pr = objective.probe(candidates[k], level);
+      if (pr.feasible) vals[k] = objective.resolve(candidates[k], level, pr, parent);
+    }
+    result.evaluations += combined.empty() ? 0 : 1;
+    std::size_t best = candidates.size();
+    for (std::size_t k = 0; k < candidates.size(); ++k)
       if (vals[k].beats && vals[k].value < result.best_value &&
-          (best == winners.size() || vals[k].value < vals[best].value))
+          (best == candidates.size() || vals[k].value < vals[best].value))
         best = k;
-    if (best < winners.size()) {
-      const auto& x = xs[winners[best]];
+    if (best < candidates.size()) {
+      const auto& x = candidates[best];
       // A pattern move that wins again is doubled: far from the optimum the point then travels
       // geometrically along a direction that keeps paying instead of one step per iteration.
-      const bool repeat = pattern_first && winners[best] == 0;
+      const bool repeat = best < winners.size() && xs[winners[best]].axis < 0;
       move.resize(D);
       const double growth = repeat ? 2.0 : 1.0;
       for (std::size_t j = 0; j < D; ++j) move[j] = (x[j] - result.best_x[j]) * growth;

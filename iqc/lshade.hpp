@@ -44,10 +44,17 @@ struct LshadeOptions {
 // Result of evaluating x against a parent: if `beats`, value is the objective value (below the
 // parent's); otherwise the value is only known not to beat the parent. A parent with an infinite
 // value asks for a full evaluation.
+//
+// A point without a finite value may report a constraint violation (>= 0, smaller is nearer the
+// feasible set; for the IQC analysis: the share of the horizon on which the Riccati solution fails
+// at the top of the search range). While no member has a value, L-SHADE ranks and selects members
+// by it (Deb's feasibility rule, Deb 2000, Comput. Methods Appl. Mech. Engrg. 186): the search
+// then moves towards the feasible set instead of drifting until a member happens to land in it.
 struct LazyValue {
   double value = std::numeric_limits<double>::infinity();
   bool beats = false;
   double aux = std::numeric_limits<double>::quiet_NaN();
+  double violation = std::numeric_limits<double>::infinity();
 };
 
 using LazyObjective =
@@ -85,6 +92,9 @@ struct PolishOptions {
   double min_step = 1e-3;
   double rel_tol = 1e-4;  // a neighbour must beat the current value by this (relative)
   int resolve = 2;
+  // With resolve > 1: also test the point that takes every winning axis step of the iteration at
+  // once, in place of the last of the `resolve` values.
+  bool combine = true;
   int max_iterations = 60;
   int threads = 0;
 };

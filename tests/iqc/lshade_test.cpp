@@ -14,7 +14,9 @@
 // - the polish: from a start point it reaches the optimum of a separable quadratic to half its
 //   final step, the projection of an optimum outside the box onto the box exactly, the optimum of
 //   a rotated ill-conditioned quadratic when given the rotated coordinates, never more than
-//   `resolve` value requests per iteration, and the same result for any thread count.
+//   `resolve` value requests per iteration, and the same result for any thread count;
+// - Deb's feasibility rule leading L-SHADE into a feasible set too small to be sampled, and the
+//   polish's combined step moving every winning axis at once (analytic iteration counts).
 #include "iqc/lshade.hpp"
 
 #include <gtest/gtest.h>
@@ -288,6 +290,55 @@ TEST(Lshade, StallRuleIsTheSameForNegativeValues) {
   EXPECT_NEAR(down.generations, up.generations, 2);
 }
 
+// Deb's feasibility rule: the objective sum x_j^2 has a value only in a ball of radius 0.05 about
+// c, a 5e-8 share of the box [-1, 1]^5 that no sampling of a 20000-evaluation budget would hit.
+// Reporting the distance to the ball as the violation, L-SHADE walks into it and ends at the
+// constrained optimum, the ball's point nearest the origin, c (1 - r / |c|), with the value
+// (|c| - r)^2 (near it: the lazy search is slow on a curved boundary). Without the violation it
+// never finds a value.
+LazyObjective ball_constrained(const Point& c, double r, bool report_violation) {
+  return [c, r, report_violation](const Point& x, const LazyValue& parent) {
+    double d2 = 0.0, f = 0.0;
+    for (std::size_t j = 0; j < x.size(); ++j) {
+      d2 += (x[j] - c[j]) * (x[j] - c[j]);
+      f += x[j] * x[j];
+    }
+    LazyValue v;
+    const double outside = std::sqrt(d2) - r;
+    if (outside > 0.0) {
+      if (report_violation && !std::isfinite(parent.value)) v.violation = outside;
+      return v;
+    }
+    v.beats = !parent.beats || f < parent.value;
+    v.value = f;
+    return v;
+  };
+}
+
+TEST(Lshade, FeasibilityRuleLeadsTheSearchIntoASmallFeasibleSet) {
+  const Point c = {0.6, -0.4, 0.5, 0.3, -0.5};
+  const double r = 0.05;
+  double norm = 0.0;
+  for (double cj : c) norm += cj * cj;
+  norm = std::sqrt(norm);
+  const double optimum = (norm - r) * (norm - r);
+  for (int seed = 1; seed <= 3; ++seed) {
+    const LshadeResult with_rule =
+        lshade_minimize(ball_constrained(c, r, true), box(5, -1.0, 1.0), full_budget(20000, seed));
+    ASSERT_TRUE(std::isfinite(with_rule.best_value)) << "seed " << seed;
+    std::printf("[ measured ] seed %d: f = %.9f against the constrained optimum %.9f\n", seed,
+                with_rule.best_value, optimum);
+    // Within 1 % of the objective's range over the ball, (|c| + r)^2 - (|c| - r)^2 = 4 |c| r, of
+    // the optimum, and within a tenth of the radius of its point.
+    EXPECT_NEAR(with_rule.best_value, optimum, 0.04 * norm * r) << "seed " << seed;
+    for (std::size_t j = 0; j < c.size(); ++j)
+      EXPECT_NEAR(with_rule.best_x[j], c[j] * (1.0 - r / norm), 0.1 * r) << "seed " << seed;
+    const LshadeResult without =
+        lshade_minimize(ball_constrained(c, r, false), box(5, -1.0, 1.0), full_budget(20000, seed));
+    EXPECT_FALSE(std::isfinite(without.best_value)) << "seed " << seed;
+  }
+}
+
 // ---- compass polish ----------------------------------------------------------------------
 
 PolishObjective polish_objective(Function f, std::atomic<long>* resolves = nullptr) {
@@ -340,6 +391,28 @@ TEST(CompassPolish, ReachesTheOptimumOfASeparableQuadraticToHalfItsFinalStep) {
   EXPECT_LE(max_abs_difference(r.best_x, c), 0.5 * step + 1e-9);
   EXPECT_EQ(r.best_value, f(r.best_x));
   EXPECT_LE(resolves.load(), static_cast<long>(o.resolve) * r.generations);
+}
+
+// The combined step: from (0.8, ..., 0.8) towards the optimum 0 of sum x_j^2 in [-1, 1]^8, with
+// steps 0.2 (initial_step 0.1 of the width 2). Every axis step wins at once, so each iteration
+// moves every coordinate by at least one step towards 0 (the combined step, or the pattern move
+// repeating it) until it is there: four iterations end at the optimum. One axis at a time
+// (combine off), four iterations move at most four coordinates, leaving at least 4 * 0.8^2.
+TEST(CompassPolish, TakesEveryWinningAxisStepAtOnce) {
+  const auto f = shifted_sphere(Point(8, 0.0));
+  PolishOptions o;
+  o.max_iterations = 4;
+  o.threads = 1;
+  std::atomic<long> resolves{0};
+  const LshadeResult r = compass_polish(polish_objective(f, &resolves), box(8, -1.0, 1.0),
+                                        start_at(f, Point(8, 0.8)), o);
+  EXPECT_LE(r.generations, 4);
+  EXPECT_LT(r.best_value, 1e-24);
+  EXPECT_LE(resolves.load(), static_cast<long>(o.resolve) * r.generations);
+  o.combine = false;
+  const LshadeResult one_axis =
+      compass_polish(polish_objective(f), box(8, -1.0, 1.0), start_at(f, Point(8, 0.8)), o);
+  EXPECT_GE(one_axis.best_value, 4.0 * 0.64 - 1e-12);
 }
 
 TEST(CompassPolish, EndsAtTheProjectionOfAnOptimumOutsideTheBox) {
