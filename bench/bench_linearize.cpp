@@ -1,6 +1,7 @@
 // Linearisation speed: the plant Jacobians of the 10 s takeoff (release to end) on a 0.05 s grid
 // (201 points; the target is <= 5 s), one point alone, and the whole `hale linearize`
-// analysis (nominal run, Jacobians, interconnection, state removal, Gramian value).
+// analysis (nominal run, Jacobians, interconnection, state removal, Gramian value, and with a
+// reduction the lag shapes and the reduction error's Gramians), quasi-steady and unsteady.
 // Run: build/bench/bench_linearize --benchmark_repetitions=3
 // --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
@@ -64,8 +65,13 @@ void BM_OnePointJacobian(benchmark::State& state) {
 }
 BENCHMARK(BM_OnePointJacobian)->Unit(benchmark::kMicrosecond);
 
+// range(0): the order (0: no reduction); range(1): 1 for the unsteady strips (129 states, the
+// lag shapes and the reduction error's Gramians of the 141-state error system; the issue's
+// target is <= 5 s).
 void BM_WholeTakeoffAnalysis(benchmark::State& state) {
-  const auto sc = hale::sim::load_scenario(path("data/scenarios/takeoff.yaml"));
+  hale::Overrides overrides;
+  if (state.range(1) == 1) overrides = {{"aircraft.aerodynamics.unsteady", "true"}};
+  const auto sc = hale::sim::load_scenario(path("data/scenarios/takeoff.yaml"), overrides);
   hale::linearize::TakeoffAnalysisSettings s;
   s.order = static_cast<int>(state.range(0));
   for (auto _ : state) {
@@ -74,7 +80,11 @@ void BM_WholeTakeoffAnalysis(benchmark::State& state) {
     benchmark::DoNotOptimize(a.nominal_gain.gain);
   }
 }
-BENCHMARK(BM_WholeTakeoffAnalysis)->Arg(0)->Arg(16)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WholeTakeoffAnalysis)
+    ->Args({0, 0})
+    ->Args({16, 0})
+    ->Args({12, 1})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include "common/error.hpp"
 #include "iqc/matrix_ode.hpp"
@@ -234,50 +235,127 @@ GainResult final_time_gain(const iqc::LtvSystem& system, const std::vector<int>&
   return g;
 }
 
-GainEnvelope gain_envelope(const iqc::LtvSystem& system, const std::vector<int>& inputs,
-                           const std::vector<int>& outputs, double t0_s, double tf_s,
-                           double rel_tol) {
-  GainEnvelope env;
+namespace {
+
+// The output Gramian C W C' of one selection of a system's outputs (rows) and states (the first
+// `states` columns: the whole system, or the full model inside an error system).
+struct OutputReader {
+  std::vector<int> rows;
+  int states = 0;
+  [[nodiscard]] Eigen::MatrixXd value(const iqc::StateSpaceSample& s,
+                                      const Eigen::MatrixXd& W) const {
+    const Eigen::MatrixXd cy = rows_cols(s.C, rows, all(states));
+    return cy * W.topLeftCorner(states, states) * cy.transpose();
+  }
+};
+
+void record(GainEnvelope& env, double t, const Eigen::MatrixXd& y) {
+  env.history_t.push_back(t);
+  env.history.push_back(y);
+  const double v = std::sqrt(std::max(top_eigenvalue(y), 0.0));
+  if (v > env.max_gain) {
+    env.max_gain = v;
+    env.max_gain_time_s = t;
+  }
+}
+
+// W' = A W + W A' + B_u B_u' from W(t0) = 0, the envelope of each reader's outputs (the Gramian
+// integral is the reader's block of W's).
+std::vector<GainEnvelope> integrate_envelopes(const iqc::LtvSystem& system,
+                                              const std::vector<int>& inputs,
+                                              const std::vector<OutputReader>& readers, double t0_s,
+                                              double tf_s, double rel_tol) {
   const int n = system.nx();
+  std::vector<GainEnvelope> envs(readers.size());
   GramianOde ode(system, inputs);
   Eigen::MatrixXd W = Eigen::MatrixXd::Zero(n, n);
   iqc::MatrixOdeOptions opt;
   opt.rel_tol = rel_tol;
-  const iqc::StateSpaceSample s0 = system.at(t0_s);
-  const double scale = std::max(rows_cols(s0.B, all(n), inputs).squaredNorm(), 1e-300);
+  iqc::StateSpaceSample s = system.at(t0_s);
+  const double scale = std::max(rows_cols(s.B, all(n), inputs).squaredNorm(), 1e-300);
   opt.abs_tol = rel_tol * 1e-3 * scale * (tf_s - t0_s);
-  iqc::StateSpaceSample s;
-  const auto value = [&](double t, const Eigen::MatrixXd& P) {
-    system.at(t, s);
-    const Eigen::MatrixXd cy = rows_cols(s.C, outputs, all(n));
-    return std::sqrt(std::max(top_eigenvalue(cy * P * cy.transpose()), 0.0));
-  };
-  env.gramian_integral = Eigen::MatrixXd::Zero(n, n);
+  Eigen::MatrixXd integral = Eigen::MatrixXd::Zero(n, n);
+  for (std::size_t k = 0; k < readers.size(); ++k) record(envs[k], t0_s, readers[k].value(s, W));
   double last_t = t0_s;
   Eigen::MatrixXd last_w = W;
   const auto observer = [&](double t, const Eigen::MatrixXd& P) {
-    env.gramian_integral += 0.5 * (t - last_t) * (P + last_w);
+    integral += 0.5 * (t - last_t) * (P + last_w);
     last_t = t;
     last_w = P;
-    const double v = value(t, P);
-    if (v > env.max_gain) {
-      env.max_gain = v;
-      env.max_gain_time_s = t;
-    }
+    system.at(t, s);
+    for (std::size_t k = 0; k < readers.size(); ++k) record(envs[k], t, readers[k].value(s, P));
     return true;
   };
   const auto r = iqc::integrate_matrix_ode(ode, t0_s, tf_s, W, opt, observer);
-  if (r.outcome != iqc::MatrixOdeOutcome::kReachedEnd) {
-    env.ok = false;
-    env.reason = "Gramian integration stopped at t = " + std::to_string(r.t) + " s: " + r.reason;
-    return env;
+  for (std::size_t k = 0; k < readers.size(); ++k) {
+    GainEnvelope& env = envs[k];
+    if (r.outcome != iqc::MatrixOdeOutcome::kReachedEnd) {
+      env.ok = false;
+      env.reason = "Gramian integration stopped at t = " + std::to_string(r.t) + " s: " + r.reason;
+      continue;
+    }
+    system.at(tf_s, s);
+    const Eigen::MatrixXd y = readers[k].value(s, W);
+    if (env.history_t.back() != tf_s) record(env, tf_s, y);
+    env.final_gain = std::sqrt(std::max(top_eigenvalue(y), 0.0));
+    const int m = readers[k].states;
+    env.gramian_integral = integral.topLeftCorner(m, m);
   }
-  env.final_gain = value(tf_s, W);
-  if (env.final_gain > env.max_gain) {
-    env.max_gain = env.final_gain;
-    env.max_gain_time_s = tf_s;
+  return envs;
+}
+
+// C W C' of an envelope's history at t inside its horizon, linear between its samples.
+Eigen::MatrixXd history_at(const GainEnvelope& e, double t) {
+  const std::vector<double>& ts = e.history_t;
+  const auto it = std::lower_bound(ts.begin(), ts.end(), t);
+  if (it == ts.begin()) return e.history.front();
+  if (it == ts.end()) return e.history.back();
+  const auto k = static_cast<std::size_t>(it - ts.begin());
+  const double f = (t - ts[k - 1]) / (ts[k] - ts[k - 1]);
+  return (1.0 - f) * e.history[k - 1] + f * e.history[k];
+}
+
+}  // namespace
+
+GainEnvelope gain_envelope(const iqc::LtvSystem& system, const std::vector<int>& inputs,
+                           const std::vector<int>& outputs, double t0_s, double tf_s,
+                           double rel_tol) {
+  return integrate_envelopes(system, inputs, {OutputReader{outputs, system.nx()}}, t0_s, tf_s,
+                             rel_tol)
+      .front();
+}
+
+ErrorEnvelopes error_envelopes(const iqc::LtvSystem& error_system, int full_states,
+                               const std::vector<int>& inputs, const std::vector<int>& outputs,
+                               double t0_s, double tf_s, double rel_tol) {
+  HALE_DEMAND(full_states > 0 && full_states <= error_system.nx(), "the full model's states");
+  const std::vector<GainEnvelope> e = integrate_envelopes(
+      error_system, inputs,
+      {OutputReader{outputs, full_states}, OutputReader{outputs, error_system.nx()}}, t0_s, tf_s,
+      rel_tol);
+  return {e[0], e[1]};
+}
+
+GainEnvelope envelope_of_both(const GainEnvelope& a, const GainEnvelope& b) {
+  GainEnvelope out;
+  if (!a.ok || !b.ok) {
+    out.ok = false;
+    out.reason = !a.ok ? a.reason : b.reason;
+    return out;
   }
-  return env;
+  HALE_DEMAND(!a.history_t.empty() && !b.history_t.empty() &&
+                  a.history_t.front() == b.history_t.front() &&
+                  a.history_t.back() == b.history_t.back(),
+              "two envelopes over the same horizon");
+  std::vector<double> times;
+  std::merge(a.history_t.begin(), a.history_t.end(), b.history_t.begin(), b.history_t.end(),
+             std::back_inserter(times));
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  for (double t : times) record(out, t, history_at(a, t) + history_at(b, t));
+  const Eigen::MatrixXd final = a.history.back() + b.history.back();
+  out.final_gain = std::sqrt(std::max(top_eigenvalue(final), 0.0));
+  out.gramian_integral = a.gramian_integral + b.gramian_integral;
+  return out;
 }
 
 ObservabilityIntegral observability_integral(const iqc::LtvSystem& system,

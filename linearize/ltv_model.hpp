@@ -70,10 +70,30 @@ struct GainEnvelope {
   // The integral of W over [t0, T] (trapezoidal over the integrator's steps): the correlation of
   // the state responses to unit-energy inputs over the horizon, which a POD decomposes.
   Eigen::MatrixXd gramian_integral;
+  // C_y W(t) C_y' at t0 and every internal step, for envelope_of_both.
+  std::vector<double> history_t;
+  std::vector<Eigen::MatrixXd> history;
 };
 GainEnvelope gain_envelope(const iqc::LtvSystem& system, const std::vector<int>& inputs,
                            const std::vector<int>& outputs, double t0_s, double tf_s,
                            double rel_tol = 1e-7);
+
+// The envelope for the inputs of a and b together (disjoint sets of the same system, outputs and
+// horizon): Gramians add over input columns, so C W C' is the sum of theirs, interpolated
+// linearly onto the union of their step times (the final value and the integral are exact).
+GainEnvelope envelope_of_both(const GainEnvelope& a, const GainEnvelope& b);
+
+// The envelopes of a full model and of the error of a reduced one, from one integration of the
+// error system [full; reduced] (error_system in linearize/model_reduction): the top-left
+// full_states x full_states block of its Gramian is the full model's, and the full model's
+// outputs are the first full_states columns of the error system's.
+struct ErrorEnvelopes {
+  GainEnvelope full;
+  GainEnvelope error;
+};
+ErrorEnvelopes error_envelopes(const iqc::LtvSystem& error_system, int full_states,
+                               const std::vector<int>& inputs, const std::vector<int>& outputs,
+                               double t0_s, double tf_s, double rel_tol = 1e-7);
 
 // The integral over [t0, T] of the observability Gramian of a final-time output and running
 // outputs: -Q' = A'Q + QA + C_r'C_r, Q(T) = C_f(T)'C_f(T), integrated backward by the stiff matrix

@@ -1,5 +1,6 @@
 #include "linearize/takeoff_analysis.hpp"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -217,41 +218,40 @@ TakeoffAnalysis analyse_takeoff(const sim::Scenario& sc, const TakeoffAnalysisSe
     r.reduced = r.loop;
   }
 
-  const iqc::LtvSystem full_sys = to_ltv_system(r.loop);
-  const iqc::LtvSystem red_sys = to_ltv_system(r.reduced);
-  r.nominal_gain = final_time_gain(red_sys, {d_in}, {e_out}, r.t0_s, r.tf_s);
-  r.nominal_gain_full = final_time_gain(full_sys, {d_in}, {e_out}, r.t0_s, r.tf_s);
+  r.nominal_gain = final_time_gain(to_ltv_system(r.reduced), {d_in}, {e_out}, r.t0_s, r.tf_s);
+  r.nominal_gain_full = r.nominal_gain;  // the same model unless it was reduced (below)
   if (r.reduced.models.front().nx() < n) {
-    // The envelopes of the full model and of the error system for [w; d], d and w: independent
-    // Gramian integrations, each deterministic on its own, run side by side one per task (the
-    // full model's for [w; d] is the lag shapes' where they made it).
+    // The full model's and the error's envelopes for d and for w from one integration of the
+    // error system each, run side by side; those of [w; d] are their sums (Gramians add over
+    // input columns), the full model's the lag shapes' where they made it.
     const iqc::LtvSystem error_sys = to_ltv_system(error_system(r.loop, r.reduced));
-    const std::array<std::vector<int>, 3> inputs = {{{w_in, d_in}, {d_in}, {w_in}}};
-    std::array<GainEnvelope, 3> full_env, error_env;
-    std::vector<std::pair<std::size_t, bool>> tasks;  // (input set, of the error system)
-    for (std::size_t k = 0; k < inputs.size(); ++k) {
-      if (k == 0 && full_envelope) {
-        full_env[0] = *full_envelope;
-      } else {
-        tasks.emplace_back(k, false);
-      }
-      tasks.emplace_back(k, true);
-    }
+    const std::array<int, 2> inputs = {d_in, w_in};
+    std::array<ErrorEnvelopes, 2> env;
 #pragma omp parallel for schedule(dynamic, 1)
-    for (long t = 0; t < static_cast<long>(tasks.size()); ++t) {
-      const auto [k, of_error] = tasks[static_cast<std::size_t>(t)];
-      (of_error ? error_env : full_env)[k] =
-          gain_envelope(of_error ? error_sys : full_sys, inputs[k], {e_out}, r.t0_s, r.tf_s);
+    for (long k = 0; k < 2; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      env[i] = error_envelopes(error_sys, n, {inputs[i]}, {e_out}, r.t0_s, r.tf_s);
     }
-    r.reduction = reduction_error(full_env[0], error_env[0]);
-    r.reduction_d = reduction_error(full_env[1], error_env[1]);
-    r.reduction_w = reduction_error(full_env[2], error_env[2]);
+    const GainEnvelope& full_d = env[0].full;
+    r.reduction =
+        reduction_error(full_envelope ? *full_envelope : envelope_of_both(full_d, env[1].full),
+                        envelope_of_both(env[0].error, env[1].error));
+    r.reduction_d = reduction_error(full_d, env[0].error);
+    r.reduction_w = reduction_error(env[1].full, env[1].error);
+    // The full model's nominal gain is its d Gramian's final value (the adjoint of a model of a
+    // hundred states or more costs seconds, the Gramian is integrated anyway).
+    r.nominal_gain_full = GainResult{full_d.ok, full_d.reason, full_d.final_gain};
     const int v_out = r.loop.models.front().output(loop_channel::kV);
     const std::size_t last = r.grid.size() - 1;
-    for (std::size_t k : {std::size_t{0}, last / 2, last})
-      r.v_error_frozen =
-          std::max(r.v_error_frozen,
-                   frozen_relative_error(r.loop.models[k], r.reduced.models[k], w_in, v_out));
+    const std::array<std::size_t, 3> frozen_at = {0, last / 2, last};
+    std::array<double, 3> frozen{};
+#pragma omp parallel for schedule(dynamic, 1)
+    for (long k = 0; k < 3; ++k) {
+      const std::size_t g = frozen_at[static_cast<std::size_t>(k)];
+      frozen[static_cast<std::size_t>(k)] =
+          frozen_relative_error(r.loop.models[g], r.reduced.models[g], w_in, v_out);
+    }
+    r.v_error_frozen = *std::max_element(frozen.begin(), frozen.end());
   }
   for (const GainResult* g : {&r.nominal_gain, &r.nominal_gain_full})
     if (!g->ok) {

@@ -43,11 +43,13 @@ sim::Scenario load(const ScenarioArgument& a) {
 }
 
 py::dict linearize(const py::object& scenario, const py::object& out, const py::object& overrides,
-                   int order, double grid_s, double bound, const py::object& campaign,
-                   const py::object& gust_energy_m3ps2, const py::object& gust_airspeed_mps,
-                   double extra_delay_s, bool parameter_channels, bool reference_trajectory) {
+                   int order, const std::string& reduction, double grid_s, double bound,
+                   const py::object& campaign, const py::object& gust_energy_m3ps2,
+                   const py::object& gust_airspeed_mps, double extra_delay_s,
+                   bool parameter_channels, bool reference_trajectory) {
   app::LinearizeRequest request;
   request.order = order;
+  request.reduction = reduction;
   request.grid_s = grid_s;
   request.bound = bound;
   if (!campaign.is_none()) request.campaign_file = to_path(campaign);
@@ -137,8 +139,8 @@ py::dict margins(const py::object& scenario, const py::object& at_s, double extr
 
 void bind_linear(py::module_& m) {
   m.def("linearize", &linearize, py::arg("scenario"), py::arg("out") = py::none(),
-        py::arg("overrides") = py::none(), py::arg("order") = 0, py::arg("grid_s") = 0.05,
-        py::arg("bound") = 0.51, py::arg("campaign") = py::none(),
+        py::arg("overrides") = py::none(), py::arg("order") = 0, py::arg("reduction") = "groups",
+        py::arg("grid_s") = 0.05, py::arg("bound") = 0.51, py::arg("campaign") = py::none(),
         py::arg("gust_energy_m3ps2") = py::none(), py::arg("gust_airspeed_mps") = py::none(),
         py::arg("extra_delay_s") = 0.0, py::arg("parameter_channels") = true,
         py::arg("reference_trajectory") = false,

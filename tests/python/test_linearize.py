@@ -55,3 +55,19 @@ def test_summary_and_problem_file(exports):
     assert (d / "py" / "problem.yaml").read_text() == (d / "cli" / "problem.yaml").read_text()
     assert r["problem_file"] == str(d / "py" / "problem.yaml")
     assert r["nominal_bound_m"] == pytest.approx(r["nominal_gain"] * r["wind"]["l2_norm"])
+
+
+def test_balanced_reduction_equals_hale_linearize(hale_module, hale_exe, tmp_path):
+    run_cli(hale_exe, "linearize", "--scenario", SCENARIO, "--out", tmp_path / "cli", "--order", ARGS["order"],
+            "--grid-s", ARGS["grid_s"], "--reduction", "balanced")
+    r = hale_module.linearize(SCENARIO, out=tmp_path / "py", reduction="balanced", **ARGS)
+    assert r["ok"], r["reason"]
+    assert r["summary"]["reduction"]["method"] == "balanced"
+    assert (tmp_path / "py" / "problem.yaml").read_text() == (tmp_path / "cli" / "problem.yaml").read_text()
+    mat = scipy.io.loadmat(tmp_path / "cli" / "analysis.mat")
+    assert np.array_equal(r["analysis"]["A"], mat["A"].transpose(2, 0, 1))
+
+
+def test_unknown_reduction_is_bad_input(hale_module):
+    with pytest.raises(hale_module.InputError, match="reduction"):
+        hale_module.linearize(SCENARIO, order=12, reduction="modal")
