@@ -76,10 +76,11 @@ StudyConfig read_study_config(const std::string& path, const Overrides& all_over
   c.campaign_file = top.file_path("campaign");
   if (top.has("linearize")) {
     const YamlMap l = top.map("linearize");
-    l.allow_only({"order", "grid_s"});
+    l.allow_only({"order", "reduction", "grid_s"});
     c.order = l.integer("order", c.order);
     if (c.order < 0 || c.order > 1000)
       l.fail("order", std::to_string(c.order), "an order in [0, 1000] (0: no reduction)");
+    c.reduction = l.choice("reduction", {"groups", "balanced", "balanced-truncated"}, c.reduction);
     c.grid_s = l.number_in("grid_s", 1e-3, 1.0, c.grid_s);
   }
   const YamlMap q = top.map("iqc");

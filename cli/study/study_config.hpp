@@ -27,6 +27,7 @@ struct StudyConfig {
   std::string scenario_file;
   std::string campaign_file;
   int order = 12;
+  std::string reduction = "groups";  // linearize::reduction_method_name
   double grid_s = 0.05;
   int threads = 0;
   double design_bound = 0.51;

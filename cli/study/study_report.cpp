@@ -527,8 +527,8 @@ void write_report(const StudyConfig& c, const StudyResults& done, const json& cl
   r << "\n## Figures\n\n![Fig. 7](figures/fig7_bound_vs_b.png)\n![Fig. "
        "8](figures/fig8_worst_case_replay.png)\n"
        "![Fig. 9a](figures/fig9a_cdf.png)\n![Fig. 9b](figures/fig9b_envelope.png)\n";
-  r << "\n## Settings and versions\n\n- linearisation: order " << c.order << ", grid " << c.grid_s
-    << " s\n"
+  r << "\n## Settings and versions\n\n- linearisation: order " << c.order << " (" << c.reduction
+    << " reduction), grid " << c.grid_s << " s\n"
     << "- IQC: design b " << c.design_bound << ", sweep from " << c.sweep.start << " in steps of "
     << c.sweep.step << " to " << c.sweep.stop << " (edge to " << c.sweep.resolution
     << "), horizons b " << c.horizon_bound << ", replay b " << c.replay_bound << "\n"

@@ -64,6 +64,7 @@ linearize::TakeoffAnalysisSettings analysis_settings(const StudyConfig& c, const
   linearize::TakeoffAnalysisSettings s;
   s.grid_s = c.grid_s;
   s.order = c.order;
+  s.reduction = linearize::reduction_method(c.reduction, "linearize.reduction");
   s.bound = b;
   s.wind.campaign_file = c.campaign_file;
   s.parameters = covered_parameters(c, sc);

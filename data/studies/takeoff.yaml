@@ -6,6 +6,7 @@ campaign: ../campaigns/takeoff.yaml
 
 linearize:
   order: 12          # residualised analysis model (docs/linearize.md, Model reduction)
+  reduction: groups  # or balanced: one projection balancing the IQC problem's channels
   grid_s: 0.05
 
 iqc:

@@ -157,6 +157,9 @@ TEST(Study, ReducedStudyHoldsItsClaimsAndWritesConsistentFigureData) {
   const json& steps = study["steps"];
   const double norm = steps["2-linearize"]["disturbance_norm"];
   const double gramian = steps["2-linearize"]["nominal_gain"];
+  // The study file's reduction method (linearize.reduction) is the one the linearisation used.
+  const json lin_summary = read_json(dir + "/2-linearize/summary.json");
+  EXPECT_EQ(lin_summary["reduction"]["method"], "groups");
 
   // The wind's set is the campaign's for every trajectory of the envelope's grid: the L2 norm of
   // its most energetic gust (1.2 m^3/s^2, data/campaigns/takeoff.yaml) met at its lowest take-off
@@ -287,6 +290,10 @@ TEST(Study, BadStudyFileNamesTheKey) {
                                " --set iqc.trajectory_cover.samples=1");
   EXPECT_EQ(s.exit_code, 2) << s.output;
   EXPECT_NE(s.output.find("iqc.trajectory_cover.samples"), std::string::npos) << s.output;
+  const CliResult m =
+      run_hale("study --config " + config + " --out " + dir + " --set linearize.reduction=modal");
+  EXPECT_EQ(m.exit_code, 2) << m.output;
+  EXPECT_NE(m.output.find("linearize.reduction"), std::string::npos) << m.output;
 
   // The envelope cannot cover a take-off airspeed drawn from an unbounded normal: bad input,
   // found before any step runs (no study.json written).
