@@ -200,6 +200,27 @@ BoundRecord verified_record(const iqc::AnalysisProblem& problem, double b, doubl
   return j;
 }
 
+// A multiplier feasible at b covers every smaller b (the uncertainty sets are nested), so the
+// bound at b is at most the bound at any larger b: where the optimiser missed that (near the edge
+// of feasibility its optima are the least reliable), the next larger b's multiplier is verified
+// at the smaller b and kept if its bound is lower, from the top down (as iqc::sweep_bound).
+// `sweep` is sorted by b.
+void nest_bounds(const iqc::AnalysisProblem& p, std::vector<BoundRecord>& sweep,
+                 std::ostream& log) {
+  for (std::size_t i = sweep.size(); i-- > 1;) {
+    const BoundRecord& hi = sweep[i];
+    BoundRecord& lo = sweep[i - 1];
+    if (!hi.feasible || (lo.feasible && lo.gamma && hi.gamma && *lo.gamma <= *hi.gamma)) continue;
+    BoundRecord v = verified_record(p, lo.b, -1.0, hi);
+    if (!v.feasible || (lo.feasible && lo.gamma && *v.gamma >= *lo.gamma)) continue;
+    v.riccati_solves += lo.riccati_solves;
+    v.seconds += lo.seconds;
+    log << "    b = " << lo.b << ": the multiplier of b = " << hi.b << " gives a lower bound, "
+        << *v.bound_m << " m\n";
+    lo = v;
+  }
+}
+
 // f(i) for every i in [0, n) on up to `workers` OpenMP threads, dynamically scheduled (so each f
 // must not depend on the others' order); the first exception thrown is rethrown after the loop.
 template <class F>
@@ -402,6 +423,7 @@ BoundsResult step_bounds(const StudyConfig& c, const StepContext& x) {
   }
   std::sort(sweep.begin(), sweep.end(),
             [](const BoundRecord& a, const BoundRecord& b) { return a.b < b.b; });
+  nest_bounds(p, sweep, log);
   j.sweep = sweep;
   if (last_feasible >= 0.0) j.largest_feasible_b = last_feasible;
   if (first_infeasible >= 0.0) j.first_infeasible_b = first_infeasible;
