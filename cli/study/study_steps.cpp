@@ -200,27 +200,6 @@ BoundRecord verified_record(const iqc::AnalysisProblem& problem, double b, doubl
   return j;
 }
 
-// A multiplier feasible at b covers every smaller b (the uncertainty sets are nested), so the
-// bound at b is at most the bound at any larger b: where the optimiser missed that (near the edge
-// of feasibility its optima are the least reliable), the next larger b's multiplier is verified
-// at the smaller b and kept if its bound is lower, from the top down (as iqc::sweep_bound).
-// `sweep` is sorted by b.
-void nest_bounds(const iqc::AnalysisProblem& p, std::vector<BoundRecord>& sweep,
-                 std::ostream& log) {
-  for (std::size_t i = sweep.size(); i-- > 1;) {
-    const BoundRecord& hi = sweep[i];
-    BoundRecord& lo = sweep[i - 1];
-    if (!hi.feasible || (lo.feasible && lo.gamma && hi.gamma && *lo.gamma <= *hi.gamma)) continue;
-    BoundRecord v = verified_record(p, lo.b, -1.0, hi);
-    if (!v.feasible || (lo.feasible && lo.gamma && *v.gamma >= *lo.gamma)) continue;
-    v.riccati_solves += lo.riccati_solves;
-    v.seconds += lo.seconds;
-    log << "    b = " << lo.b << ": the multiplier of b = " << hi.b << " gives a lower bound, "
-        << *v.bound_m << " m\n";
-    lo = v;
-  }
-}
-
 // f(i) for every i in [0, n) on up to `workers` OpenMP threads, dynamically scheduled (so each f
 // must not depend on the others' order); the first exception thrown is rethrown after the loop.
 template <class F>
@@ -305,6 +284,22 @@ void write_records_csv(const std::string& path, const std::vector<BoundRecord>& 
 }
 
 }  // namespace
+
+void nest_bounds(const iqc::AnalysisProblem& p, std::vector<BoundRecord>& sweep,
+                 std::ostream& log) {
+  for (std::size_t i = sweep.size(); i-- > 1;) {
+    const BoundRecord& hi = sweep[i];
+    BoundRecord& lo = sweep[i - 1];
+    if (!hi.feasible || (lo.feasible && lo.gamma && hi.gamma && *lo.gamma <= *hi.gamma)) continue;
+    BoundRecord v = verified_record(p, lo.b, -1.0, hi);
+    if (!v.feasible || (lo.feasible && lo.gamma && *v.gamma >= *lo.gamma)) continue;
+    v.riccati_solves += lo.riccati_solves;
+    v.seconds += lo.seconds;
+    log << "    b = " << lo.b << ": the multiplier of b = " << hi.b << " gives a lower bound, "
+        << *v.bound_m << " m\n";
+    lo = v;
+  }
+}
 
 double disk_gain_margin_db(double b) { return 20.0 * std::log10((1.0 + b) / (1.0 - b)); }
 double disk_phase_margin_deg(double b) { return 2.0 * std::atan(b) * 180.0 / std::numbers::pi; }

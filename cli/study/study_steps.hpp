@@ -6,9 +6,11 @@
 
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "cli/study/study_config.hpp"
 #include "cli/study/study_results.hpp"
+#include "iqc/analysis.hpp"
 
 namespace hale::study {
 
@@ -33,6 +35,13 @@ HorizonsResult step_horizons(const StudyConfig& c, const StepContext& x);
 WorstCaseResult step_worst_case(const StudyConfig& c, const StepContext& x);
 MonteCarloResult step_montecarlo(const StudyConfig& c, const StepContext& x);
 LowerBoundsResult step_lower_bounds(const StudyConfig& c, const StepContext& x);
+
+// A multiplier feasible at b covers every smaller b (the uncertainty sets are nested), so the
+// bound at b is at most the bound at any larger b: where the optimiser missed that (near the edge
+// of feasibility its optima are the least reliable), the next larger b's multiplier is verified
+// at the smaller b (`p` at that b) and kept if its bound is lower, from the top down (as
+// iqc::sweep_bound). `sweep` is sorted by b; a replaced record is marked not optimised.
+void nest_bounds(const iqc::AnalysisProblem& p, std::vector<BoundRecord>& sweep, std::ostream& log);
 
 // Gain and phase margin equivalents of the disk bound b: +-20 log10((1 + b) / (1 - b)) dB and
 // +-2 atan(b) (docs/linearize.md, Loop margins).

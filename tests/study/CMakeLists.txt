@@ -1,0 +1,5 @@
+if(NOT TARGET hale_app)
+  return()
+endif()
+file(GLOB HALE_STUDY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+hale_add_test(test_study SOURCES ${HALE_STUDY_TESTS} LIBS hale_app)
